@@ -26,6 +26,13 @@ from .courts import Court
 #: how far (Lab a-b units) a pixel's chroma may lie from the surface's to belong to it (16
 #: takes in a rendered court's shadowed half but costs 3 of 35 WorldCup frames)
 SURFACE_CHROMA = 12.0
+#: the surface's colour is taken from pixels whose 5 x 5 grey-level standard deviation (at a
+#: quarter of the frame's size) is below this: a floor or a pitch is smooth there, a crowd is
+#: not (VNL completeness 94 -> 99 %, point error p90 266 -> 4 px; WC14 58 -> 59 of 70)
+SMOOTH_STD = 6.0
+#: a grey frame's surface luminance is taken above this fraction of the frame's height: from a
+#: high camera the crowd below the court is as large as the court and as smooth (it is dark)
+GREY_BAND_END = 0.85
 #: Gaussian scales (px) of the ridge detector: lines from ~2 to ~10 px wide
 RIDGE_SCALES = (1.2, 2.4)
 #: a line pixel's ridge strength must exceed this many robust deviations of the field's
@@ -107,24 +114,26 @@ def surface_mask(image: np.ndarray, court: Court | None = None) -> np.ndarray:
     players, as the convex hull of the large components (a court seen in perspective is
     convex), grown by a margin so that boundary lines stay inside.
 
-    The dominant colour is the peak of the (a, b) chroma histogram of the lower two thirds of the
-    frame, or of the luminance for a grey frame; the court's surface colours are not needed but
-    a colour far from every one of them is ignored.
+    The dominant colour is the peak of the (a, b) chroma histogram of the smooth pixels of the
+    lower two thirds of the frame, or of their luminance for a grey frame (without the bottom
+    band, see :data:`GREY_BAND_END`); the court's surface colours are not needed.
     """
     h, w = image.shape[:2]
     full_h, full_w = h, w
     image = cv2.resize(image, (w // 4, h // 4), interpolation=cv2.INTER_AREA)
     h, w = image.shape[:2]
+    smooth = _smooth(to_gray(image))
     if image.ndim == 2 or _is_grey(image):
         gray = to_gray(image)
-        lower = gray[h // 3:]
-        hist = np.bincount(np.clip(lower, 0, 255).astype(np.int64).ravel() // 8, minlength=32)
+        band = slice(h // 3, int(GREY_BAND_END * h))
+        lower = _smooth_part(gray[band].ravel(), smooth[band].ravel())
+        hist = np.bincount(np.clip(lower, 0, 255).astype(np.int64) // 8, minlength=32)
         peak = (int(np.argmax(hist)) + 0.5) * 8
         close = np.abs(gray - peak) < 24
     else:
         lab = cv2.cvtColor(image, cv2.COLOR_BGR2LAB)
         ab = lab[..., 1:].astype(np.int64) // 4
-        lower = ab[h // 3:].reshape(-1, 2)
+        lower = _smooth_part(ab[h // 3:].reshape(-1, 2), smooth[h // 3:].ravel())
         hist = np.bincount(lower[:, 0] * 64 + lower[:, 1], minlength=64 * 64).reshape(64, 64)
         hist = cv2.GaussianBlur(hist.astype(np.float32), (5, 5), 1.0)
         ia, ib = np.unravel_index(int(np.argmax(hist)), hist.shape)
@@ -154,6 +163,19 @@ def surface_mask(image: np.ndarray, court: Court | None = None) -> np.ndarray:
     margin = max(3, int(0.015 * math.hypot(h, w)))
     mask = cv2.dilate(mask, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * margin + 1,) * 2))
     return mask.astype(bool)
+
+
+def _smooth(gray: np.ndarray) -> np.ndarray:
+    """Pixels of little local texture (grey-level standard deviation in a 5 x 5 window below
+    :data:`SMOOTH_STD`): a playing surface is smooth at this scale, a crowd is not."""
+    mean = cv2.blur(gray, (5, 5))
+    var = cv2.blur(gray * gray, (5, 5)) - mean * mean
+    return var < SMOOTH_STD**2
+
+
+def _smooth_part(values: np.ndarray, smooth: np.ndarray) -> np.ndarray:
+    """The values at smooth pixels, or all of them when hardly any pixel is smooth."""
+    return values[smooth] if smooth.mean() > 0.1 else values
 
 
 def _is_grey(image: np.ndarray) -> bool:

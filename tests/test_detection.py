@@ -66,6 +66,30 @@ def test_surface_mask_covers_the_field_not_the_stands() -> None:
     assert mask[:60].mean() < 0.05
 
 
+
+def _crowd(rng: np.random.Generator, shape: tuple[int, ...], mean: float) -> np.ndarray:
+    """Spectators: blobs of every grey level, textured at the scale of a head."""
+    small = rng.uniform(mean - 60, mean + 60, (shape[0] // 6 + 1, shape[1] // 6 + 1))
+    return cv2.resize(small, (shape[1], shape[0]), interpolation=cv2.INTER_NEAREST)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_grey_surface_mask_picks_the_court_not_the_crowd(seed: int) -> None:
+    # a grey indoor frame from a high camera: textured crowd above, a light court with a dark
+    # free zone round it, and a near crowd below that is dark, so nearly smooth, and as large as
+    # the court; the surface is the smooth light court, not the most common grey
+    rng = np.random.default_rng(seed)
+    h, w = 480, 640
+    img = np.empty((h, w), np.float32)
+    img[:160] = _crowd(rng, (160, w), 90.0)
+    img[160:360] = 70.0  # free zone
+    img[190:340, 80:560] = 215.0  # court
+    img[360:] = np.clip(_crowd(rng, (h - 360, w), 12.0), 9, 15)  # dark near crowd, low contrast
+    img += rng.normal(0, 1.5, img.shape)
+    mask = surface_mask(np.clip(img, 0, 255).astype(np.uint8))
+    assert mask[195:335, 85:555].mean() > 0.98  # the court
+    assert mask[:120].mean() < 0.05 and mask[400:].mean() < 0.05  # neither crowd
+
 def test_lines_split_into_two_vanishing_directions() -> None:
     img = _field()
     vp1, vp2 = np.array([2000.0, 40.0]), np.array([-900.0, 60.0])
