@@ -33,6 +33,20 @@ SMOOTH_STD = 6.0
 #: a grey frame's surface luminance is taken above this fraction of the frame's height: from a
 #: high camera the crowd below the court is as large as the court and as smooth (it is dark)
 GREY_BAND_END = 0.85
+#: a court circle seen from a broadcast camera: minor axis at least this fraction of the major
+#: (a camera 6 deg above it; the WC14 centre circles are 0.15-0.24)
+ELLIPSE_MIN_RATIO = 0.1
+#: and its pixels spread over at least this fraction of its circumference (sectors)
+ELLIPSE_MIN_COVERAGE = 0.25
+#: straight lines at least this long (fraction of the width) are taken out before the arcs are
+#: found; a circle's flat top passes for a shorter one
+ELLIPSE_ERASE_LENGTH = 0.2
+#: a pixel on the ellipse runs along it: ridge normal within this of the conic's normal
+ELLIPSE_MAX_NORMAL_DEG = 15.0
+#: refits of a candidate, tolerances as multiples of ``tol_px`` (an arc's first fit is rough)
+ELLIPSE_REFIT_TOLS = (4.0, 2.0, 1.0, 1.0)
+#: candidates refitted, the best by a first count at the widest tolerance
+ELLIPSE_REFIT_KEEP = 8
 #: Gaussian scales (px) of the ridge detector: lines from ~2 to ~10 px wide
 RIDGE_SCALES = (1.2, 2.4)
 #: a line pixel's ridge strength must exceed this many robust deviations of the field's
@@ -503,24 +517,57 @@ def conic_distance(conic: np.ndarray, pts: np.ndarray) -> np.ndarray:
     return np.abs(alg) / np.maximum(grad, 1e-12)
 
 
+def _arc_coverage(params: tuple, pts: np.ndarray, bins: int = 16) -> float:
+    """Fraction of the ellipse's parametric angle (in ``bins`` sectors) that ``pts`` cover:
+    a court circle's pixels run round it, pixels along straight edges that a thin ellipse
+    happens to graze gather in a few sectors."""
+    (cx, cy), (a2, b2), angle = params
+    t = math.radians(angle)
+    d = pts - np.array([cx, cy])
+    x = (d[:, 0] * math.cos(t) + d[:, 1] * math.sin(t)) / max(a2 / 2, 1e-9)
+    y = (-d[:, 0] * math.sin(t) + d[:, 1] * math.cos(t)) / max(b2 / 2, 1e-9)
+    sector = ((np.arctan2(y, x) + math.pi) / (2 * math.pi) * bins).astype(int) % bins
+    counts = np.bincount(sector, minlength=bins)
+    return float(np.mean(counts >= max(3, 0.2 * len(pts) / bins)))
+
+
+def _on_conic(conic: np.ndarray, pts: np.ndarray, normals: np.ndarray, tol_px: float
+              ) -> np.ndarray:
+    """Line pixels (N,) that lie on the conic (3, 3), or (K, N) on each of K conics: within
+    ``tol_px`` of it (first-order distance) and running along it (the ridge normal within
+    :data:`ELLIPSE_MAX_NORMAL_DEG` of the conic's), so that lines crossing it and texture near
+    it do not count."""
+    ph = np.column_stack([pts, np.ones(len(pts))])
+    Cx = ph @ conic  # (N, 3), or (K, N, 3) for a stack of K conics
+    alg = np.abs(np.sum(Cx * ph, axis=-1))
+    grad = 2.0 * np.maximum(np.hypot(Cx[..., 0], Cx[..., 1]), 1e-12)
+    cos = np.abs(Cx[..., 0] * normals[:, 0] + Cx[..., 1] * normals[:, 1]) * 2.0 / grad
+    return (alg <= tol_px * grad) & (cos >= math.cos(math.radians(ELLIPSE_MAX_NORMAL_DEG)))
+
+
 def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float = 2.0,
                    max_candidates: int = 12) -> ImageEllipse | None:
     """The best-supported ellipse among the line pixels that no straight court line explains (a
     court circle, e.g. the centre circle, seen in perspective).
 
     Curved line pixels form long connected arcs (broken by players and by the straight lines
-    they cross): an ellipse is fitted to each long arc and to each pair of them, and the one
-    that explains most of those pixels within ``tol_px`` wins, refitted to its inliers."""
+    they cross): an ellipse is fitted to each long arc and to each pair of them; the best of
+    those by a first count are refitted to the pixels on them (:func:`_on_conic`: near it and
+    along it), from a wide tolerance down to ``tol_px``, and the one with most such pixels
+    wins, if it is the ellipse of a circle a broadcast camera sees (:data:`ELLIPSE_MIN_RATIO`)
+    and its pixels run round it (:data:`ELLIPSE_MIN_COVERAGE`)."""
     h, w = evidence.shape
     free_mask = evidence.pixels.copy()
-    for ln in lines:  # straight court lines (chords of the circle belong to no family)
-        if ln.family >= 0:
+    for ln in lines:  # long straight court lines (a circle's flat top may pass for a short one)
+        long = np.linalg.norm(np.diff(ln.endpoints, axis=0)) >= ELLIPSE_ERASE_LENGTH * w
+        if ln.family >= 0 and long:
             e = ln.endpoints.astype(int)
             cv2.line(free_mask.view(np.uint8), tuple(e[0]), tuple(e[1]), 0, 7)
     grown = cv2.dilate(free_mask.astype(np.uint8), np.ones((3, 3), np.uint8))
     n, labels, stats, _ = cv2.connectedComponentsWithStats(grown, connectivity=8)
     ys, xs = np.nonzero(free_mask)
     pts = np.column_stack([xs, ys]).astype(np.float64)
+    normals = evidence.normal[ys, xs].astype(np.float64)
     if len(pts) < 50:
         return None
     lab = labels[ys, xs]
@@ -540,27 +587,38 @@ def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float
     arcs = arcs[:max_candidates]
     candidates = [c for _, c in arcs] + [np.vstack([a[1], b[1]])
                                          for a, b in itertools.combinations(arcs, 2)]
-    best, best_count = None, 0
-    for comp in candidates:
-        if len(comp) < 5:
-            continue
-        params = cv2.fitEllipse(comp.astype(np.float32))
+
+    def plausible_ellipse(params: tuple) -> bool:
         (cx, cy), (a2, b2), _ = params
-        if not (np.isfinite([cx, cy, a2, b2]).all() and min(a2, b2) > 30
-                and max(a2, b2) < 1.5 * w and -0.5 * w <= cx < 1.5 * w and -h <= cy < 2 * h):
+        return bool(np.isfinite([cx, cy, a2, b2]).all() and min(a2, b2) > 30
+                    and max(a2, b2) < 1.5 * w and -0.5 * w <= cx < 1.5 * w and -h <= cy < 2 * h
+                    and min(a2, b2) >= ELLIPSE_MIN_RATIO * max(a2, b2))
+
+    # a first count for every candidate at the widest tolerance; only the best are refitted
+    fits = [cv2.fitEllipse(c.astype(np.float32)) for c in candidates if len(c) >= 5]
+    fits = [f for f in fits if plausible_ellipse(f)]
+    if not fits:
+        return None
+    conics = np.array([_conic_from_params(f) for f in fits])
+    wide = _on_conic(conics, pts[::4], normals[::4], ELLIPSE_REFIT_TOLS[0] * tol_px).sum(axis=1)
+    best, best_count = None, 0
+    for k in np.argsort(-wide)[:ELLIPSE_REFIT_KEEP]:
+        params = fits[k]
+        near = np.zeros(len(pts), bool)
+        # refit to the pixels on it, gathering from farther first (an arc's fit is rough)
+        schedule = ELLIPSE_REFIT_TOLS + (1.0,)
+        for i, scale in enumerate(schedule):
+            if not plausible_ellipse(params):
+                break
+            near = _on_conic(_conic_from_params(params), pts, normals, scale * tol_px)
+            if near.sum() < 5 or i == len(schedule) - 1:
+                break
+            params = cv2.fitEllipse(pts[near].astype(np.float32))
+        if not plausible_ellipse(params):
             continue
-        conic = _conic_from_params(params)
-        count = int(np.sum(conic_distance(conic, pts) <= tol_px))
-        if count > best_count:
+        count = int(near.sum())
+        if count > best_count and _arc_coverage(params, pts[near]) >= ELLIPSE_MIN_COVERAGE:
             best, best_count = params, count
     if best is None or best_count < 80:
         return None
-    conic = _conic_from_params(best)
-    for _ in range(2):  # refit to the inliers
-        inl = pts[conic_distance(conic, pts) <= tol_px]
-        if len(inl) < 5:
-            break
-        best = cv2.fitEllipse(inl.astype(np.float32))
-        conic = _conic_from_params(best)
-    support = int(np.sum(conic_distance(conic, pts) <= tol_px))
-    return ImageEllipse(conic, support, best)
+    return ImageEllipse(_conic_from_params(best), best_count, best)

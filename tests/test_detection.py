@@ -122,6 +122,39 @@ def test_ellipse_of_a_circle_is_found() -> None:
     assert sorted((a2 / 2, b2 / 2)) == pytest.approx([60, 180], abs=3.0)
 
 
+@pytest.mark.parametrize("seed", [0, 1, 2, 3, 4, 5, 6, 7, 9])
+def test_flat_centre_circle_among_straight_lines(seed: int) -> None:
+    # a broadcast centre-circle view: a flat ellipse (axis ratio 0.18) cut by the halfway line,
+    # the far touchline above it and bright lettering on the boards behind; the circle's flat
+    # top and bottom pass for short straight lines, and a thin ellipse through the lettering
+    # collects as many pixels as the circle
+    rng = np.random.default_rng(seed)
+    h, w = 480, 960
+    img = np.full((h, w, 3), (60, 125, 70), np.float32)
+    img[:60] = (50, 50, 60)
+    img += rng.normal(0, 3.0, img.shape)
+    centre, axes = (480 + rng.uniform(-20, 20), 300 + rng.uniform(-10, 10)), (300, 54)
+    cv2.ellipse(img, (round(centre[0] * 16), round(centre[1] * 16)), (axes[0] * 16, axes[1] * 16),
+                0.0, 0, 360, (235, 235, 235), 3, cv2.LINE_AA, shift=4)
+    cv2.line(img, (int(centre[0]), 90), (int(centre[0]) + 12, 470), (235, 235, 235), 3, cv2.LINE_AA)
+    cv2.line(img, (0, 95), (w - 1, 92), (235, 235, 235), 3, cv2.LINE_AA)  # far touchline
+    for x in range(10, w - 30, 37):  # lettering on the boards, just above the touchline
+        for y in (72, 82):
+            cv2.line(img, (x, y), (x + 20, y), (240, 240, 240), 2, cv2.LINE_AA)
+    for t in rng.uniform(0, 2 * np.pi, 10):  # players standing on the circle
+        px, py = centre[0] + axes[0] * np.cos(t), centre[1] + axes[1] * np.sin(t)
+        cv2.rectangle(img, (int(px - 8), int(py - 40)), (int(px + 8), int(py + 5)), (30, 30, 160),
+                      -1)
+    ev = line_evidence(np.clip(img, 0, 255).astype(np.uint8))
+    lines = detect_lines(ev)
+    group_by_direction(lines)
+    e = detect_ellipse(ev, lines)
+    assert e is not None
+    (cx, cy), (a2, b2), _ = e.params
+    assert (cx, cy) == pytest.approx(centre, abs=2.5)
+    assert sorted((a2 / 2, b2 / 2)) == pytest.approx(sorted(axes), abs=3.0)
+
+
 def test_deterministic() -> None:
     img = np.clip(_field(seed=3), 0, 255).astype(np.uint8)
     cv2.line(img, (10, 400), (630, 300), (240, 240, 240), 3)
