@@ -617,8 +617,9 @@ def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float
         if not plausible_ellipse(params):
             continue
         count = int(near.sum())
-        if count > best_count and _arc_coverage(params, pts[near]) >= ELLIPSE_MIN_COVERAGE:
+        if count > best_count and count >= 80 and \
+                _arc_coverage(params, pts[near]) >= ELLIPSE_MIN_COVERAGE:
             best, best_count = params, count
-    if best is None or best_count < 80:
+    if best is None:
         return None
     return ImageEllipse(_conic_from_params(best), best_count, best)

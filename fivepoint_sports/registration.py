@@ -60,6 +60,12 @@ AGREEMENT_MARGIN = 0.6
 AGREEMENT_KEEP = 2000
 #: hypotheses kept from the coarse scoring for the full one
 COARSE_KEEP = 64
+#: circles and arcs smaller than this (m) give no hypotheses (corner arcs, spots)
+CIRCLE_MIN_RADIUS = 3.0
+#: hypotheses from a circle refined besides the best ``top_k`` of all
+CIRCLE_KEEP = 2
+#: search half-widths (px) of the successive line refinements
+REFINE_SCHEDULE = (24.0, 12.0, 6.0, 3.0)
 
 
 @dataclass(frozen=True)
@@ -208,25 +214,29 @@ def _point_direction(l: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def circle_hypotheses(ellipse: ImageEllipse, fam_a: list[ImageLine], fam_b: list[ImageLine],
                       court: Court, model: ModelLines) -> np.ndarray:
-    """Homographies from a court circle seen as an ellipse, a line through its centre (a
-    diameter, e.g. the halfway line) and one line of the other direction (e.g. a touchline).
+    """Homographies from a court circle seen as an ellipse, a line of constant x that crosses
+    it (a diameter such as the halfway line, or a chord such as the penalty area's line across
+    the penalty arc's circle) and one line of the other direction (e.g. a touchline).
 
-    The diameter meets the ellipse in the images of (xc, yc +- r); with the other line's
-    crossing, the projective map along the diameter is fixed, and with it the vanishing point
-    of its direction; that point's polar line is the perpendicular diameter, which meets the
-    ellipse in the images of (xc +- r, yc): four points, no three collinear. Every assignment
-    is returned, to be pruned and scored like the line hypotheses.
+    The chord x = xl meets the ellipse in the images of (xl, yc +- d), d^2 = r^2 - (xl - xc)^2;
+    with the other line's crossing, the projective map along the chord is fixed, and with it
+    the vanishing point of its direction; that point's polar line is the diameter y = yc, which
+    meets the ellipse in the images of (xc +- r, yc): four points, no three collinear. Every
+    assignment is returned, to be pruned and scored like the line hypotheses.
     """
     C = ellipse.conic / np.abs(ellipse.conic).max()
-    out = []
+    chords = []  # (xc, yc, r, xl, d)
     for circle in court.lines:
-        if circle.kind != "circle":
+        if circle.kind not in ("circle", "arc") or circle.radius < CIRCLE_MIN_RADIUS:
             continue
         xc, yc = float(circle.centre[0]), float(circle.centre[1])
         r = float(circle.radius)
-        if not np.any(np.abs(model.x_levels - xc) < 1e-6):
-            continue  # no court line of constant x through the centre
-        others = [y for y in model.y_levels if abs(y - yc) > r + 1e-6]
+        for xl in model.x_levels:
+            if abs(xl - xc) < r - 1e-6:
+                chords.append((xc, yc, r, float(xl), math.sqrt(r * r - (xl - xc) ** 2)))
+    out = []
+    for xc, yc, r, xl, d in chords:
+        others = [y for y in model.y_levels if abs(y - yc) > d + 1e-6]
         for diam_family, other_family in ((fam_a, fam_b), (fam_b, fam_a)):
             for ld in _order_family(diam_family):
                 P, D = _point_direction(ld.homogeneous)
@@ -241,10 +251,10 @@ def circle_hypotheses(ellipse: ImageEllipse, fam_a: list[ImageLine], fam_b: list
                     s3 = float((p3[:2] / p3[2] - P) @ D)
                     for y3 in others:
                         for sign in (1.0, -1.0):
-                            ys = (yc + sign * r, yc - sign * r, y3)
+                            ys = (yc + sign * d, yc - sign * d, y3)
                             ss = (s_ends[0], s_ends[1], s3)
                             A = np.array([[y, 1.0, -y * s, -s] for y, s in zip(ys, ss)])
-                            a, b, c, d = np.linalg.svd(A)[2][-1]
+                            a, b, c, _ = np.linalg.svd(A)[2][-1]
                             vp = np.append(c * P + a * D, c)  # image of y = infinity
                             polar = C @ vp
                             if np.hypot(polar[0], polar[1]) < 1e-15:
@@ -255,7 +265,7 @@ def circle_hypotheses(ellipse: ImageEllipse, fam_a: list[ImageLine], fam_b: list
                                 continue
                             for flip in (1.0, -1.0):
                                 img = np.array([ends[0], sides[0], ends[1], sides[1]])
-                                world = np.array([[xc, ys[0]], [xc + flip * r, yc], [xc, ys[1]],
+                                world = np.array([[xl, ys[0]], [xc + flip * r, yc], [xl, ys[1]],
                                                   [xc - flip * r, yc]])
                                 if _area4(img) * _area4(world) < 0:
                                     out.append((world, img))
@@ -459,10 +469,10 @@ def match_samples(camera: Camera, evidence: LineEvidence, model: ModelLines,
 
 
 def refine_camera_to_lines(camera: Camera, evidence: LineEvidence, model: ModelLines,
-                           min_ridge: float, schedule: tuple[float, ...] = (24.0, 12.0, 6.0, 3.0),
+                           min_ridge: float, schedule: tuple[float, ...] = (),
                            ) -> tuple[Camera, LineMatches]:
     """Sub-pixel camera from the line pixels: match, adjust, shrink the search, repeat."""
-    matches = match_samples(camera, evidence, model, schedule[0], min_ridge)
+    schedule = schedule or REFINE_SCHEDULE
     for search in schedule:
         matches = match_samples(camera, evidence, model, search, min_ridge)
         if len(matches.world) < 8:
@@ -495,13 +505,15 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     model = model or model_lines(court)
     h, w = evidence.shape
     Hs = enumerate_hypotheses(families[0], families[1], model)
+    from_lines = len(Hs)
     if ellipse is not None:
         Hs = np.concatenate([Hs, circle_hypotheses(ellipse, families[0], families[1], court,
                                                    model)])
     n_all = len(Hs)
     if not n_all:
         return []
-    Hs = Hs[plausible(Hs, principal_point, (w, h), court)]
+    ok = plausible(Hs, principal_point, (w, h), court)
+    Hs, circular = Hs[ok], np.arange(n_all)[ok] >= from_lines
     if not len(Hs):
         return []
     # coarse samples for all, the full ones for the best
@@ -509,15 +521,21 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     scores = score_hypotheses(Hs, evidence, coarse)
     if len(Hs) > AGREEMENT_KEEP:  # the agreement only for the best of the coarse scores
         top = np.argsort(-scores)[:AGREEMENT_KEEP]
-        Hs, scores = Hs[top], scores[top]
+        Hs, scores, circular = Hs[top], scores[top], circular[top]
     scores = scores * agreement_factor(surface_agreement(Hs, evidence, court))
     keep = np.argsort(-scores)[:COARSE_KEEP]
-    Hs = Hs[keep]
+    # a circle's hypotheses are only as good as its ellipse's fit: the best of them are
+    # refined whatever their first score
+    keep = np.union1d(keep, np.flatnonzero(circular)[np.argsort(-scores[circular])[
+        :CIRCLE_KEEP]])
+    Hs, circular = Hs[keep], circular[keep]
     scores = score_hypotheses(Hs, evidence, model) * agreement_factor(
         surface_agreement(Hs, evidence, court))
+    order = np.argsort(-scores)
+    chosen = list(order[:top_k]) + [k for k in order[top_k:] if circular[k]][:CIRCLE_KEEP]
     found: list[Registration] = []
     min_ridge = ridge_floor(evidence)
-    for k in np.argsort(-scores)[:top_k]:
+    for k in chosen:
         try:
             cam = camera_from_homography(Hs[k], principal_point)
         except DegenerateConfigurationError:

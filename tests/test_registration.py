@@ -1,0 +1,75 @@
+"""Court hypotheses from exact image lines and conics."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from fivepoint_sports import Camera, load_court
+from fivepoint_sports.detection import ImageEllipse, ImageLine
+from fivepoint_sports.registration import circle_hypotheses, model_lines
+
+
+def _image_line(camera: Camera, a: tuple[float, float], b: tuple[float, float]) -> ImageLine:
+    """The exact image of the ground line through a and b."""
+    uv = camera.project(np.array([[*a, 0.0], [*b, 0.0]]))
+    d = (uv[1] - uv[0]) / np.linalg.norm(uv[1] - uv[0])
+    n = np.array([-d[1], d[0]])
+    return ImageLine(n, float(n @ uv[0]), uv, 100)
+
+
+def _image_conic(camera: Camera, centre: tuple[float, float], r: float) -> np.ndarray:
+    """The image of the ground circle: H^-T C H^-1."""
+    xc, yc = centre
+    C = np.array([[1.0, 0, -xc], [0, 1.0, -yc], [-xc, -yc, xc * xc + yc * yc - r * r]])
+    Hi = np.linalg.inv(camera.homography)
+    return Hi.T @ C @ Hi
+
+
+def _closest_px(Hs: np.ndarray, camera: Camera) -> float:
+    """Pixel distance, worst over the court's keypoints in view, of the hypothesis closest to
+    the camera's homography (a hypothesis may map the court half-turned)."""
+    court = load_court("soccer")
+    pts = np.array([p[:2] for p in court.keypoints.values()] + [[0.0, 0.0]])
+    truth = camera.project(np.column_stack([pts, np.zeros(len(pts))]))
+    seen = (truth[:, 0] > 0) & (truth[:, 0] < 1280) & (truth[:, 1] > 0) & (truth[:, 1] < 720)
+    best = np.inf
+    for H in Hs:
+        for sign in (1.0, -1.0):
+            q = np.column_stack([sign * pts[seen], np.ones(seen.sum())]) @ H.T
+            uv = q[:, :2] / q[:, 2:]
+            best = min(best, float(np.max(np.linalg.norm(uv - truth[seen], axis=1))))
+    return best
+
+
+@pytest.mark.parametrize("target_x, pan_offset", [(0.0, 0.0), (5.0, 8.0), (-6.0, -10.0)])
+def test_centre_circle_halfway_line_and_touchline_give_the_camera(target_x: float,
+                                                                 pan_offset: float) -> None:
+    court = load_court("soccer")
+    model = model_lines(court)
+    cam = Camera.look_at([target_x + pan_offset, -75.0, 16.0], [target_x, 0.0, 0.0], 2400.0,
+                         [640.0, 360.0])
+    halfway = _image_line(cam, (0.0, -34.0), (0.0, 34.0))
+    far = float(model.y_levels.max())  # the far touchline's centre-line
+    touchline = _image_line(cam, (-30.0, far), (30.0, far))
+    r = float(next(ln.radius for ln in court.lines if ln.name == "centre_circle"))
+    ellipse = ImageEllipse(_image_conic(cam, (0.0, 0.0), r), 500)
+    Hs = circle_hypotheses(ellipse, [touchline], [halfway], court, model)
+    assert len(Hs) > 0
+    assert _closest_px(Hs, cam) < 0.01
+
+
+def test_penalty_arc_and_the_area_line_give_the_camera() -> None:
+    # no line runs through the penalty mark: the area's line is a chord of the arc's circle
+    court = load_court("soccer")
+    model = model_lines(court)
+    arc = next(ln for ln in court.lines if ln.name == "right_penalty_arc")
+    xc, r = float(arc.centre[0]), float(arc.radius)
+    area_x = float(next(x for x in model.x_levels if 0 < xc - x < r))
+    cam = Camera.look_at([20.0, -60.0, 14.0], [38.0, 0.0, 0.0], 2200.0, [640.0, 360.0])
+    area_line = _image_line(cam, (area_x, -20.0), (area_x, 20.0))
+    near = float(model.y_levels.min())
+    touchline = _image_line(cam, (20.0, near), (52.0, near))
+    ellipse = ImageEllipse(_image_conic(cam, (xc, 0.0), r), 300)
+    Hs = circle_hypotheses(ellipse, [touchline], [area_line], court, model)
+    assert _closest_px(Hs, cam) < 0.01
