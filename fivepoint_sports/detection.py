@@ -26,6 +26,8 @@ from .courts import Court
 #: how far (Lab a-b units) a pixel's chroma may lie from the surface's to belong to it (16
 #: takes in a rendered court's shadowed half but costs 3 of 35 WorldCup frames)
 SURFACE_CHROMA = 12.0
+#: the surface mask is grown by this fraction of the frame's diagonal (boundary lines inside)
+SURFACE_MARGIN = 0.015
 #: the surface's colour is taken from pixels whose 5 x 5 grey-level standard deviation (at a
 #: quarter of the frame's size) is below this: a floor or a pitch is smooth there, a crowd is
 #: not (VNL completeness 94 -> 99 %, point error p90 266 -> 4 px; WC14 58 -> 59 of 70)
@@ -174,7 +176,7 @@ def surface_mask(image: np.ndarray, court: Court | None = None) -> np.ndarray:
     pts = np.argwhere(np.isin(labels, keep))[:, ::-1] * 4 + 2
     hull = cv2.convexHull(pts.astype(np.int32))
     cv2.fillConvexPoly(mask, hull, 1)
-    margin = max(3, int(0.015 * math.hypot(h, w)))
+    margin = max(3, int(SURFACE_MARGIN * math.hypot(h, w)))
     mask = cv2.dilate(mask, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * margin + 1,) * 2))
     return mask.astype(bool)
 
@@ -210,39 +212,67 @@ def ridge_strength(gray: np.ndarray, scales: tuple[float, ...] = RIDGE_SCALES,
     :data:`SLOPE_WEIGHT`) is subtracted, which favours the symmetric profile of a line, flat at
     its centre (Steger 1998).
     """
+    best, which, hessians = _ridge(gray, scales, slope_weight)
+    picked = [np.choose(which, [h[i] for h in hessians]) for i in range(3)]
+    normal = np.stack(_minor_axis(*picked), axis=-1)
+    if not with_scale:
+        return best, normal
+    return best, normal, np.asarray(scales, np.float32)[which]
+
+
+def _ridge(gray: np.ndarray, scales: tuple[float, ...], slope_weight: float | None
+           ) -> tuple[np.ndarray, np.ndarray, list[tuple[np.ndarray, ...]]]:
+    """The ridge strength (see :func:`ridge_strength`), the index of the scale that gave it
+    (uint8) and the Hessian (gxx, gyy, gxy) at every scale, for normals where they are needed."""
     slope_weight = SLOPE_WEIGHT if slope_weight is None else slope_weight
     best = np.zeros(gray.shape, np.float32)
-    nx = np.zeros(gray.shape, np.float32)
-    ny = np.zeros(gray.shape, np.float32)
-    scale = np.zeros(gray.shape, np.float32)
-    for s in scales:
+    which = np.zeros(gray.shape, np.uint8)
+    hessians = []
+    for i, s in enumerate(scales):
         g = cv2.GaussianBlur(gray, (0, 0), s)
-        gxx = cv2.Sobel(g, cv2.CV_32F, 2, 0, ksize=3) * 0.25
-        gyy = cv2.Sobel(g, cv2.CV_32F, 0, 2, ksize=3) * 0.25
-        gxy = cv2.Sobel(g, cv2.CV_32F, 1, 1, ksize=3) * 0.25
-        half_trace = 0.5 * (gxx + gyy)
-        root = np.sqrt((0.5 * (gxx - gyy)) ** 2 + gxy * gxy)
-        l1 = half_trace - root  # most negative: across a bright ridge
-        l2 = half_trace + root
-        # eigenvector of l1: (gxy, l1 - gxx) or (l1 - gyy, gxy)
-        ex, ey = gxy, l1 - gxx
-        alt = np.abs(ex) + np.abs(ey) < 1e-6
-        ex = np.where(alt, l1 - gyy, ex)
-        ey = np.where(alt, gxy, ey)
-        norm = np.sqrt(ex * ex + ey * ey) + 1e-12
-        strength = np.maximum(0.0, (s * s) * (-l1 - np.abs(l2)))
+        gxx = cv2.Sobel(g, cv2.CV_32F, 2, 0, ksize=3, scale=0.25)
+        gyy = cv2.Sobel(g, cv2.CV_32F, 0, 2, ksize=3, scale=0.25)
+        gxy = cv2.Sobel(g, cv2.CV_32F, 1, 1, ksize=3, scale=0.25)
+        hessians.append((gxx, gyy, gxy))
+        # l1,2 = t/2 -+ root: -l1 - |l2| is -t where l2 >= 0 and 2 root where l2 < 0
+        root = cv2.magnitude(0.5 * (gxx - gyy), gxy)
+        strength = np.maximum(np.minimum(-(gxx + gyy), 2.0 * root), 0.0) * np.float32(s * s)
         if slope_weight:
-            gx = cv2.Sobel(g, cv2.CV_32F, 1, 0, ksize=3) * 0.125
-            gy = cv2.Sobel(g, cv2.CV_32F, 0, 1, ksize=3) * 0.125
-            strength = np.maximum(0.0, strength - slope_weight * s * np.abs(gx * ex + gy * ey)
-                                  / norm)
+            ex, ey = _minor_axis(gxx, gyy, gxy)
+            gx = cv2.Sobel(g, cv2.CV_32F, 1, 0, ksize=3, scale=0.125)
+            gy = cv2.Sobel(g, cv2.CV_32F, 0, 1, ksize=3, scale=0.125)
+            strength = np.maximum(0.0, strength - slope_weight * s * np.abs(gx * ex + gy * ey))
+        if i == 0:
+            best = strength
+            continue
         better = strength > best
-        best = np.where(better, strength, best)
-        nx = np.where(better, ex / norm, nx)
-        ny = np.where(better, ey / norm, ny)
-        scale = np.where(better, np.float32(s), scale)
-    normal = np.stack([nx, ny], axis=-1)
-    return (best, normal, scale) if with_scale else (best, normal)
+        which[better] = i
+        best = np.maximum(best, strength)
+    return best, which, hessians
+
+
+def _normals_at(which: np.ndarray, hessians: list[tuple[np.ndarray, ...]], ys: np.ndarray,
+                xs: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """(H, W, 2) ridge normals at the pixels (ys, xs), zero elsewhere."""
+    k = which[ys, xs]
+    picked = [np.choose(k, [h[i][ys, xs] for h in hessians]) for i in range(3)]
+    normal = np.zeros(shape + (2,), np.float32)
+    normal[ys, xs] = np.stack(_minor_axis(*picked), axis=-1)
+    return normal
+
+
+def _minor_axis(gxx: np.ndarray, gyy: np.ndarray, gxy: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Unit eigenvector of the Hessian's smaller eigenvalue (across a bright ridge); zero where
+    the Hessian is."""
+    diff = 0.5 * (gxx - gyy)
+    root = cv2.magnitude(diff, gxy)
+    ex, ey = gxy, -diff - root  # (gxy, l1 - gxx)
+    alt = np.abs(ex) + np.abs(ey) < 1e-6
+    ex = np.where(alt, diff - root, ex)  # (l1 - gyy, gxy)
+    ey = np.where(alt, gxy, ey)
+    norm = cv2.magnitude(ex, ey) + np.float32(1e-12)
+    return ex / norm, ey / norm
 
 
 def darker_on_both_sides(gray: np.ndarray, ys: np.ndarray, xs: np.ndarray, normal: np.ndarray,
@@ -285,12 +315,13 @@ def _non_max_suppression(strength: np.ndarray, normal: np.ndarray,
 def line_evidence(image: np.ndarray, court: Court | None = None,
                   side_contrast: float | None = None) -> LineEvidence:
     """Line pixels of a frame: ridge strength, thinned line pixels within the playing surface,
-    their distance transform and normals. ``side_contrast`` (default :data:`SIDE_CONTRAST`)
-    turns on the two-sided test of :func:`darker_on_both_sides`."""
+    their distance transform and normals (at candidate pixels only). ``side_contrast``
+    (default :data:`SIDE_CONTRAST`) turns on the two-sided test of
+    :func:`darker_on_both_sides`."""
     side_contrast = SIDE_CONTRAST if side_contrast is None else side_contrast
     gray = to_gray(image)
     field_mask = surface_mask(image, court)
-    strength, normal, scale = ridge_strength(gray, with_scale=True)
+    strength, which, hessians = _ridge(gray, RIDGE_SCALES, None)
     inside = strength[field_mask][::7]  # a robust spread needs no more than a sample
     if inside.size:
         med = float(np.median(inside))
@@ -298,10 +329,14 @@ def line_evidence(image: np.ndarray, court: Court | None = None,
         threshold = max(RIDGE_MIN, med + RIDGE_K * 1.4826 * mad)
     else:
         threshold = math.inf
-    pixels = _non_max_suppression(strength, normal, (strength > threshold) & field_mask)
+    candidates = (strength > threshold) & field_mask
+    # normals only where a line pixel may be: computing them everywhere costs more than the ridge
+    normal = _normals_at(which, hessians, *np.nonzero(candidates), gray.shape)
+    pixels = _non_max_suppression(strength, normal, candidates)
     if side_contrast is not None:
         ys, xs = np.nonzero(pixels)
         smooth = cv2.GaussianBlur(gray, (0, 0), 1.0)
+        scale = np.asarray(RIDGE_SCALES, np.float32)[which]
         pixels[ys, xs] = darker_on_both_sides(smooth, ys, xs, normal, scale, side_contrast)
     # the frame's own border (and black bars) ring the blur: no court line there
     b = BORDER_PX

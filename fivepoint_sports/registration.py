@@ -205,6 +205,22 @@ def _line_conic(P: np.ndarray, D: np.ndarray, C: np.ndarray) -> list[np.ndarray]
     return [P + D * (-b - r) / (2 * a), P + D * (-b + r) / (2 * a)]
 
 
+def _lines_conic(lines: np.ndarray, C: np.ndarray) -> np.ndarray:
+    """(..., 2, 2) the two points where each homogeneous line (..., 3) meets the conic C;
+    NaN where it misses."""
+    n2 = lines[..., 0] ** 2 + lines[..., 1] ** 2
+    D = np.stack([-lines[..., 1], lines[..., 0]], -1) / np.sqrt(n2)[..., None]
+    P = -lines[..., 2:3] * lines[..., :2] / n2[..., None]
+    Ph = np.concatenate([P, np.ones(P.shape[:-1] + (1,))], -1)
+    Dh = np.concatenate([D, np.zeros(D.shape[:-1] + (1,))], -1)
+    a = np.einsum("...i,ij,...j->...", Dh, C, Dh)
+    b = 2 * np.einsum("...i,ij,...j->...", Ph, C, Dh)
+    c = np.einsum("...i,ij,...j->...", Ph, C, Ph)
+    root = np.sqrt(np.where(b * b - 4 * a * c >= 0, b * b - 4 * a * c, np.nan))
+    t = np.stack([(-b - root) / (2 * a), (-b + root) / (2 * a)], -1)  # (..., 2)
+    return P[..., None, :] + t[..., None] * D[..., None, :]
+
+
 def _point_direction(l: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """A point on the homogeneous line l and its unit direction."""
     n2 = l[0] ** 2 + l[1] ** 2
@@ -225,54 +241,65 @@ def circle_hypotheses(ellipse: ImageEllipse, fam_a: list[ImageLine], fam_b: list
     assignment is returned, to be pruned and scored like the line hypotheses.
     """
     C = ellipse.conic / np.abs(ellipse.conic).max()
-    chords = []  # (xc, yc, r, xl, d)
+    # the court side: (xc, yc, r, xl, d, y3, sign) for every chord x = xl of every circle, every
+    # other line y = y3 and both orders of the chord's two points
+    court_rows = []
     for circle in court.lines:
         if circle.kind not in ("circle", "arc") or circle.radius < CIRCLE_MIN_RADIUS:
             continue
-        xc, yc = float(circle.centre[0]), float(circle.centre[1])
-        r = float(circle.radius)
+        xc, yc, r = float(circle.centre[0]), float(circle.centre[1]), float(circle.radius)
         for xl in model.x_levels:
             if abs(xl - xc) < r - 1e-6:
-                chords.append((xc, yc, r, float(xl), math.sqrt(r * r - (xl - xc) ** 2)))
-    out = []
-    for xc, yc, r, xl, d in chords:
-        others = [y for y in model.y_levels if abs(y - yc) > d + 1e-6]
-        for diam_family, other_family in ((fam_a, fam_b), (fam_b, fam_a)):
-            for ld in _order_family(diam_family):
-                P, D = _point_direction(ld.homogeneous)
-                ends = _line_conic(P, D, C)
-                if len(ends) != 2:
-                    continue
-                s_ends = [float((e - P) @ D) for e in ends]
-                for lt in _order_family(other_family):
-                    p3 = np.cross(ld.homogeneous, lt.homogeneous)
-                    if abs(p3[2]) < 1e-12:
-                        continue
-                    s3 = float((p3[:2] / p3[2] - P) @ D)
-                    for y3 in others:
-                        for sign in (1.0, -1.0):
-                            ys = (yc + sign * d, yc - sign * d, y3)
-                            ss = (s_ends[0], s_ends[1], s3)
-                            A = np.array([[y, 1.0, -y * s, -s] for y, s in zip(ys, ss)])
-                            a, b, c, _ = np.linalg.svd(A)[2][-1]
-                            vp = np.append(c * P + a * D, c)  # image of y = infinity
-                            polar = C @ vp
-                            if np.hypot(polar[0], polar[1]) < 1e-15:
-                                continue
-                            Pp, Dp = _point_direction(polar)
-                            sides = _line_conic(Pp, Dp, C)
-                            if len(sides) != 2:
-                                continue
-                            for flip in (1.0, -1.0):
-                                img = np.array([ends[0], sides[0], ends[1], sides[1]])
-                                world = np.array([[xl, ys[0]], [xc + flip * r, yc], [xl, ys[1]],
-                                                  [xc - flip * r, yc]])
-                                if _area4(img) * _area4(world) < 0:
-                                    out.append((world, img))
-    if not out:
+                d = math.sqrt(r * r - (xl - xc) ** 2)
+                court_rows += [(xc, yc, r, float(xl), d, float(y3), sign)
+                               for y3 in model.y_levels if abs(y3 - yc) > d + 1e-6
+                               for sign in (1.0, -1.0)]
+    # the image side: (P, D, ends, their parameters, the other line's crossing) for every chord
+    # line the ellipse cuts twice and every line of the other family
+    image_rows = []
+    for chord_family, other_family in ((fam_a, fam_b), (fam_b, fam_a)):
+        for ld in _order_family(chord_family):
+            P, D = _point_direction(ld.homogeneous)
+            ends = _line_conic(P, D, C)
+            if len(ends) != 2:
+                continue
+            for lt in _order_family(other_family):
+                p3 = np.cross(ld.homogeneous, lt.homogeneous)
+                if abs(p3[2]) > 1e-12:
+                    image_rows.append(np.concatenate([P, D, ends[0], ends[1],
+                                                      [(ends[0] - P) @ D, (ends[1] - P) @ D,
+                                                       (p3[:2] / p3[2] - P) @ D]]))
+    if not court_rows or not image_rows:
         return np.zeros((0, 3, 3))
-    world = np.array([w for w, _ in out])
-    img = np.array([i for _, i in out])
+    cr = np.array(court_rows)[None, :, :]  # (1, Q, 7)
+    ir = np.array(image_rows)[:, None, :]  # (M, 1, 11)
+    xc, yc, r, xl, d, y3, sign = (cr[..., i] for i in range(7))
+    P, D, e0, e1 = ir[..., 0:2], ir[..., 2:4], ir[..., 4:6], ir[..., 6:8]
+    s1, s2, s3 = ir[..., 8], ir[..., 9], ir[..., 10]
+    y1, y2 = yc + sign * d, yc - sign * d
+    with np.errstate(all="ignore"):
+        # the chord's vanishing point from the cross-ratio (y1, y2; y3, inf) = (s1, s2; s3, s_inf)
+        k = (y3 - y1) / (y3 - y2) * (s3 - s2) / (s3 - s1)
+        vp = np.concatenate([(1 - k)[..., None] * P + (s2 - k * s1)[..., None] * D,
+                             (1 - k)[..., None]], axis=-1)  # (M, Q, 3)
+        polar = vp @ C.T  # C is symmetric
+        sides = _lines_conic(polar, C)  # (M, Q, 2, 2)
+    quads = []
+    worlds = []
+    for flip in (1.0, -1.0):
+        img = np.stack([np.broadcast_to(e0, sides.shape[:2] + (2,)), sides[..., 0, :],
+                        np.broadcast_to(e1, sides.shape[:2] + (2,)), sides[..., 1, :]], axis=2)
+        world = np.stack([np.stack([xl, y1], -1), np.stack([xc + flip * r, yc], -1),
+                          np.stack([xl, y2], -1), np.stack([xc - flip * r, yc], -1)], axis=2)
+        world = np.broadcast_to(world, img.shape)
+        quads.append(img.reshape(-1, 4, 2))
+        worlds.append(world.reshape(-1, 4, 2))
+    img, world = np.concatenate(quads), np.concatenate(worlds)
+    with np.errstate(invalid="ignore"):
+        keep = np.isfinite(img).all(axis=(1, 2)) & (_signed_area(img) * _signed_area(world) < 0)
+    if not keep.any():
+        return np.zeros((0, 3, 3))
+    img, world = img[keep], world[keep]
     return homographies_from_four(world, img)
 
 
