@@ -473,6 +473,29 @@ def _angle_to_vp(lines: list[ImageLine], vp: np.ndarray) -> np.ndarray:
     return np.arccos(np.clip(np.abs(np.sum(dirs * to_vp, axis=1)), 0.0, 1.0))
 
 
+def _best_vanishing_family(lines: list[ImageLine], tol: float) -> np.ndarray | None:
+    """Mask of the lines through the vanishing point of the pair of lines whose point gathers
+    the most support (lines within ``tol`` rad of pointing at it); None without a pair."""
+    if len(lines) < 2:
+        return None
+    L = np.array([ln.homogeneous for ln in lines])
+    mids = np.array([ln.midpoint for ln in lines])
+    dirs = np.array([ln.direction for ln in lines])
+    support = np.array([ln.support for ln in lines], float)
+    i, j = np.triu_indices(len(lines), 1)
+    vps = np.cross(L[i], L[j])
+    norm = np.linalg.norm(vps, axis=1)
+    vps, keep = vps[norm > 0] / norm[norm > 0, None], norm > 0
+    if not len(vps):
+        return None
+    to_vp = vps[:, None, :2] - vps[:, None, 2:] * mids[None]  # (P, n, 2)
+    to_vp /= np.linalg.norm(to_vp, axis=2, keepdims=True) + 1e-300
+    ok = np.abs(np.sum(dirs[None] * to_vp, axis=2)) >= math.cos(tol)
+    scores = ok @ support
+    k = int(np.argmax(scores))  # the first of equals, as pairs come in order
+    return ok[k] if scores[k] > 0 and keep.any() else None
+
+
 def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
                        ) -> tuple[list[ImageLine], list[ImageLine]]:
     """Split lines into the two families of the court's directions, each through one vanishing
@@ -483,17 +506,7 @@ def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
     remaining = list(lines)
     families: list[list[ImageLine]] = []
     for _ in range(2):
-        best, best_score = None, 0.0
-        for i in range(len(remaining)):
-            for j in range(i + 1, len(remaining)):
-                vp = np.cross(remaining[i].homogeneous, remaining[j].homogeneous)
-                if not np.any(vp):
-                    continue
-                vp = vp / np.linalg.norm(vp)
-                ok = _angle_to_vp(remaining, vp) <= tol
-                score = sum(ln.support for ln, k in zip(remaining, ok) if k)
-                if score > best_score:
-                    best, best_score = ok, score
+        best = _best_vanishing_family(remaining, tol)
         if best is None:
             if len(remaining) == 1 and not families:
                 families.append(remaining)

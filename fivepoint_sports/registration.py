@@ -66,6 +66,8 @@ CIRCLE_MIN_RADIUS = 3.0
 CIRCLE_KEEP = 2
 #: search half-widths (px) of the successive line refinements
 REFINE_SCHEDULE = (24.0, 12.0, 6.0, 3.0)
+#: Levenberg-Marquardt iterations at each search but the last
+REFINE_COARSE_ITERATIONS = 4
 
 
 @dataclass(frozen=True)
@@ -500,13 +502,15 @@ def refine_camera_to_lines(camera: Camera, evidence: LineEvidence, model: ModelL
                            ) -> tuple[Camera, LineMatches]:
     """Sub-pixel camera from the line pixels: match, adjust, shrink the search, repeat."""
     schedule = schedule or REFINE_SCHEDULE
-    for search in schedule:
+    for level, search in enumerate(schedule):
         matches = match_samples(camera, evidence, model, search, min_ridge)
         if len(matches.world) < 8:
             break
+        # the wide searches only bring the camera near; the last one converges
+        iterations = 10 if level == len(schedule) - 1 else REFINE_COARSE_ITERATIONS
         try:
             camera = refine_point_to_line(camera, matches.world, matches.image, matches.normals,
-                                          huber_px=1.5)
+                                          huber_px=1.5, max_iterations=iterations)
         except (DegenerateConfigurationError, ValueError, np.linalg.LinAlgError):
             break
     matches = match_samples(camera, evidence, model, schedule[-1], min_ridge)
