@@ -397,8 +397,12 @@ def score_hypotheses(Hs: np.ndarray, evidence: LineEvidence, model: ModelLines,
     Xt = np.column_stack([model.samples[:, :2] + step * model.tangents[:, :2],
                           np.ones(len(model.samples))])
     scores = np.empty(len(Hs))
-    dist = evidence.distance
-    field = evidence.field
+    # what a unit of projected line earns at each pixel: up to 1 near a line pixel, the miss
+    # penalty on the surface far from every one; one look-up per sample
+    d = evidence.distance
+    gain = np.clip(1.0 - d / MATCH_PX, 0.0, 1.0) - MISS_PENALTY * ((d > 2 * MATCH_PX) &
+                                                                  evidence.field)
+    gain = gain.astype(np.float32).ravel()
     Xh, Xt = Xh.astype(np.float32), Xt.astype(np.float32)
     for s in range(0, len(Hs), chunk):
         Ht = Hs[s:s + chunk].transpose(0, 2, 1).astype(np.float32)
@@ -408,15 +412,11 @@ def score_hypotheses(Hs: np.ndarray, evidence: LineEvidence, model: ModelLines,
             u = P[..., 0] / P[..., 2]
             v = P[..., 1] / P[..., 2]
             length = np.hypot(Q[..., 0] / Q[..., 2] - u, Q[..., 1] / Q[..., 2] - v)
-        inside = (P[..., 2] > 0) & (Q[..., 2] > 0) & (u >= 0) & (u <= w - 1) & (v >= 0) & \
-            (v <= h - 1)
-        length = np.where(inside, np.minimum(np.nan_to_num(length), 8.0), 0.0)
-        ui = np.where(inside, u, 0).astype(np.int32)
-        vi = np.where(inside, v, 0).astype(np.int32)
-        d = dist[vi, ui]
-        good = np.clip(1.0 - d / MATCH_PX, 0.0, 1.0) * length
-        bad = np.where((d > 2 * MATCH_PX) & field[vi, ui], length, 0.0)
-        scores[s:s + chunk] = good.sum(axis=1) - MISS_PENALTY * bad.sum(axis=1)
+            inside = (P[..., 2] > 0) & (Q[..., 2] > 0) & (u >= 0) & (u <= w - 1) & \
+                (v >= 0) & (v <= h - 1)
+            length = np.where(inside, np.minimum(length, 8.0), 0.0)
+            index = np.where(inside, v.astype(np.int32) * w + u.astype(np.int32), 0)
+        scores[s:s + chunk] = np.sum(gain[index] * length, axis=1)
     return scores
 
 
