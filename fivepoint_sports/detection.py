@@ -585,9 +585,8 @@ def _on_conic(conic: np.ndarray, pts: np.ndarray, normals: np.ndarray, tol_px: f
     ``tol_px`` of it (first-order distance) and running along it (the ridge normal within
     :data:`ELLIPSE_MAX_NORMAL_DEG` of the conic's), so that lines crossing it and texture near
     it do not count."""
-    ph = np.column_stack([pts, np.ones(len(pts))])
-    Cx = ph @ conic  # (N, 3), or (K, N, 3) for a stack of K conics
-    alg = np.abs(np.sum(Cx * ph, axis=-1))
+    Cx = pts @ conic[..., :2, :] + conic[..., 2:, :]  # (N, 3), or (K, N, 3) for K conics
+    alg = np.abs(Cx[..., 0] * pts[:, 0] + Cx[..., 1] * pts[:, 1] + Cx[..., 2])
     grad = 2.0 * np.maximum(np.hypot(Cx[..., 0], Cx[..., 1]), 1e-12)
     cos = np.abs(Cx[..., 0] * normals[:, 0] + Cx[..., 1] * normals[:, 1]) * 2.0 / grad
     return (alg <= tol_px * grad) & (cos >= math.cos(math.radians(ELLIPSE_MAX_NORMAL_DEG)))
@@ -620,17 +619,17 @@ def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float
         return None
     lab = labels[ys, xs]
     # long, curved arcs: big bounding box, not a straight run
+    order = np.argsort(lab, kind="stable")
+    counts = np.bincount(lab, minlength=n)
+    starts = np.concatenate([[0], np.cumsum(counts)])
     arcs = []
-    for i in range(1, n):
-        sel = lab == i
-        cnt = int(sel.sum())
-        if cnt < 40:
+    for i in np.flatnonzero(counts >= 40):
+        if i == 0:
             continue
-        comp = pts[sel]
-        extent = np.ptp(comp, axis=0)
-        if max(extent) < 0.04 * w:
+        comp = pts[order[starts[i]:starts[i + 1]]]
+        if np.ptp(comp, axis=0).max() < 0.04 * w:
             continue
-        arcs.append((cnt, comp))
+        arcs.append((int(counts[i]), comp))
     arcs.sort(key=lambda a: -a[0])
     arcs = arcs[:max_candidates]
     candidates = [c for _, c in arcs] + [np.vstack([a[1], b[1]])
