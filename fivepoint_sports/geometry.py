@@ -110,9 +110,12 @@ def polygon_area(x: np.ndarray) -> float:
     return 0.5 * float(np.sum(x[:, 0] * np.roll(x[:, 1], -1) - np.roll(x[:, 0], -1) * x[:, 1]))
 
 
-def homographies_from_four(X: np.ndarray, x: np.ndarray) -> np.ndarray:
+def homographies_from_four(X: np.ndarray, x: np.ndarray, pairs: tuple[np.ndarray, np.ndarray]
+                           | None = None) -> np.ndarray:
     """Exact homographies of K four-point sets at once: (K, 4, 2) plane points to (K, 4, 2)
     image points -> (K, 3, 3), unit Frobenius norm, signed so that the first point has w > 0.
+    With ``pairs = (iX, ix)`` (index arrays), the homographies of the sets X[iX] to x[ix]:
+    each set's basis is then computed once however often it is paired.
 
     The projective-basis construction (H&Z, Sec. 2.3): with A, B the matrices taking the basis
     to the plane and image points, ``H = B adj(A)``. Degenerate sets give NaN.
@@ -126,10 +129,12 @@ def homographies_from_four(X: np.ndarray, x: np.ndarray) -> np.ndarray:
         lam = np.einsum("kij,kj->ki", _adjugate(M), ph[:, 3])
         return M * lam[:, None, :]
 
-    H = basis(x) @ _adjugate(basis(X))
+    iX, ix = pairs if pairs is not None else (slice(None), slice(None))
+    H = np.einsum("kij,kjl->kil", basis(x)[ix], _adjugate(basis(X))[iX])
+    first = X[iX, 0]
     with np.errstate(invalid="ignore", divide="ignore"):
-        H /= np.linalg.norm(H, axis=(1, 2), keepdims=True)
-        w0 = H[:, 2, 0] * X[:, 0, 0] + H[:, 2, 1] * X[:, 0, 1] + H[:, 2, 2]
+        H /= np.sqrt(np.einsum("kij,kij->k", H, H))[:, None, None]
+        w0 = H[:, 2, 0] * first[:, 0] + H[:, 2, 1] * first[:, 1] + H[:, 2, 2]
     return H * np.where(w0 < 0, -1.0, 1.0)[:, None, None]
 
 

@@ -186,7 +186,7 @@ def enumerate_hypotheses(fam_a: list[ImageLine], fam_b: list[ImageLine],
         # a camera above the court sees it mirrored: the quadrilaterals turn opposite ways
         gi, gw = np.nonzero((img_area[:, None] * world_area[None, :] < 0) & canonical[None, :])
         if len(gi):
-            Hs.append(homographies_from_four(world[gw], img[gi]))
+            Hs.append(homographies_from_four(world, img, (gw, gi)))
     return np.concatenate(Hs) if Hs else np.zeros((0, 3, 3))
 
 
@@ -305,6 +305,13 @@ def circle_hypotheses(ellipse: ImageEllipse, fam_a: list[ImageLine], fam_b: list
     return homographies_from_four(world, img)
 
 
+def _det3(M: np.ndarray) -> np.ndarray:
+    """Determinants of (K, 3, 3) matrices, written out (``np.linalg.det`` factorises each)."""
+    return (M[:, 0, 0] * (M[:, 1, 1] * M[:, 2, 2] - M[:, 1, 2] * M[:, 2, 1])
+            - M[:, 0, 1] * (M[:, 1, 0] * M[:, 2, 2] - M[:, 1, 2] * M[:, 2, 0])
+            + M[:, 0, 2] * (M[:, 1, 0] * M[:, 2, 1] - M[:, 1, 1] * M[:, 2, 0]))
+
+
 def plausible(Hs: np.ndarray, principal_point: np.ndarray, image_size: tuple[int, int],
               court: Court, consistency: float = 0.5) -> np.ndarray:
     """Mask of homographies a broadcast camera can produce (see the module docstring).
@@ -316,10 +323,12 @@ def plausible(Hs: np.ndarray, principal_point: np.ndarray, image_size: tuple[int
     """
     w, h = image_size
     scale = float(max(principal_point.max(), 1.0))
-    T = np.array([[1 / scale, 0, -principal_point[0] / scale],
-                  [0, 1 / scale, -principal_point[1] / scale], [0, 0, 1]])
-    B = T @ Hs
-    B = B / np.linalg.norm(B, axis=(1, 2), keepdims=True)
+    # B = T Hs with T the image normalisation (translate by the principal point, scale)
+    B = np.empty_like(Hs)
+    B[:, 0] = (Hs[:, 0] - principal_point[0] * Hs[:, 2]) / scale
+    B[:, 1] = (Hs[:, 1] - principal_point[1] * Hs[:, 2]) / scale
+    B[:, 2] = Hs[:, 2]
+    B /= np.sqrt(np.einsum("kij,kij->k", B, B))[:, None, None]
     b1, b2, b3 = B[:, :, 0], B[:, :, 1], B[:, :, 2]
     a1 = b1[:, 0] * b2[:, 0] + b1[:, 1] * b2[:, 1]
     c1 = b1[:, 2] * b2[:, 2]
@@ -333,7 +342,7 @@ def plausible(Hs: np.ndarray, principal_point: np.ndarray, image_size: tuple[int
         focal_px = f * scale
         ok = (inv_f2 > 0) & (resid <= consistency * size)
         ok &= (focal_px >= FOCAL_RANGE[0] * w) & (focal_px <= FOCAL_RANGE[1] * w)
-        ok &= np.linalg.det(Hs) < 0  # a camera above the court sees it mirrored (y down)
+        ok &= _det3(Hs) < 0  # a camera above the court sees it mirrored (y down)
         # camera centre: t = K^-1 b3 / |K^-1 b1|, C = -R^T t; its height is -r3 . t
         r1 = np.stack([b1[:, 0] / f, b1[:, 1] / f, b1[:, 2]], -1)
         r2 = np.stack([b2[:, 0] / f, b2[:, 1] / f, b2[:, 2]], -1)
@@ -382,14 +391,25 @@ def agreement_factor(agreement: np.ndarray) -> np.ndarray:
     return agreement ** AGREEMENT_POWER
 
 
+def line_gain(evidence: LineEvidence) -> np.ndarray:
+    """What a unit of projected court line earns at each pixel (flattened, float32): up to 1
+    near a line pixel, less :data:`MISS_PENALTY` on the surface farther than twice
+    :data:`MATCH_PX` from every one; one look-up per sample in :func:`score_hypotheses`."""
+    d = evidence.distance
+    gain = np.clip(1.0 - d / MATCH_PX, 0.0, 1.0) - MISS_PENALTY * ((d > 2 * MATCH_PX) &
+                                                                  evidence.field)
+    return gain.astype(np.float32).ravel()
+
+
 def score_hypotheses(Hs: np.ndarray, evidence: LineEvidence, model: ModelLines,
-                     chunk: int = 512) -> np.ndarray:
+                     chunk: int = 512, gain: np.ndarray | None = None) -> np.ndarray:
     """How well each homography's projected court explains the line pixels (higher is better):
     the image length (px) of projected court lines within :data:`MATCH_PX` of a line pixel
     (closer counts more), less :data:`MISS_PENALTY` times the length on the playing surface
     farther than twice that.
     Each sample stands for the image length of its stretch of line (at most 8 px), so that a
-    hypothesis that crowds the court into a small patch of line pixels earns nothing for it."""
+    hypothesis that crowds the court into a small patch of line pixels earns nothing for it.
+    ``gain``: :func:`line_gain` of the evidence, when already at hand."""
     h, w = evidence.shape
     step = np.linalg.norm(np.diff(model.samples[:2, :2], axis=0)) if len(model.samples) > 1 \
         else 0.5
@@ -397,12 +417,7 @@ def score_hypotheses(Hs: np.ndarray, evidence: LineEvidence, model: ModelLines,
     Xt = np.column_stack([model.samples[:, :2] + step * model.tangents[:, :2],
                           np.ones(len(model.samples))])
     scores = np.empty(len(Hs))
-    # what a unit of projected line earns at each pixel: up to 1 near a line pixel, the miss
-    # penalty on the surface far from every one; one look-up per sample
-    d = evidence.distance
-    gain = np.clip(1.0 - d / MATCH_PX, 0.0, 1.0) - MISS_PENALTY * ((d > 2 * MATCH_PX) &
-                                                                  evidence.field)
-    gain = gain.astype(np.float32).ravel()
+    gain = line_gain(evidence) if gain is None else gain
     Xh, Xt = Xh.astype(np.float32), Xt.astype(np.float32)
     for s in range(0, len(Hs), chunk):
         Ht = Hs[s:s + chunk].transpose(0, 2, 1).astype(np.float32)
@@ -549,7 +564,8 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         return []
     # coarse samples for all, the full ones for the best
     coarse = _coarse(model)
-    scores = score_hypotheses(Hs, evidence, coarse)
+    gain = line_gain(evidence)
+    scores = score_hypotheses(Hs, evidence, coarse, gain=gain)
     if len(Hs) > AGREEMENT_KEEP:  # the agreement only for the best of the coarse scores
         top = np.argsort(-scores)[:AGREEMENT_KEEP]
         Hs, scores, circular = Hs[top], scores[top], circular[top]
@@ -560,7 +576,7 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     keep = np.union1d(keep, np.flatnonzero(circular)[np.argsort(-scores[circular])[
         :CIRCLE_KEEP]])
     Hs, circular = Hs[keep], circular[keep]
-    scores = score_hypotheses(Hs, evidence, model) * agreement_factor(
+    scores = score_hypotheses(Hs, evidence, model, gain=gain) * agreement_factor(
         surface_agreement(Hs, evidence, court))
     order = np.argsort(-scores)
     chosen = list(order[:top_k]) + [k for k in order[top_k:] if circular[k]][:CIRCLE_KEEP]
@@ -577,7 +593,7 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
                abs(cam.focal_px / r.camera.focal_px - 1) < 0.02 for r in found):
             continue
         H = cam.homography[None]
-        final = float(score_hypotheses(H, evidence, model)[0]
+        final = float(score_hypotheses(H, evidence, model, gain=gain)[0]
                       * agreement_factor(surface_agreement(H, evidence, court))[0])
         final -= UNEXPLAINED_PENALTY * unexplained_support(cam, court, families, evidence.shape)
         found.append(Registration(cam, final, matches, n_all, len(Hs)))
