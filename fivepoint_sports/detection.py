@@ -32,6 +32,9 @@ SURFACE_MARGIN = 0.015
 #: quarter of the frame's size) is below this: a floor or a pitch is smooth there, a crowd is
 #: not (VNL completeness 94 -> 99 %, point error p90 266 -> 4 px; WC14 58 -> 59 of 70)
 SMOOTH_STD = 6.0
+#: a further peak of the surface-colour histogram (``surface_mask(rank=...)``) must reach this
+#: share of the highest
+SURFACE_PEAK_SHARE = 0.1
 #: a grey frame's surface luminance is taken above this fraction of the frame's height: from a
 #: high camera the crowd below the court is as large as the court and as smooth (it is dark)
 GREY_BAND_END = 0.85
@@ -125,14 +128,17 @@ def to_gray(image: np.ndarray) -> np.ndarray:
     return cv2.cvtColor(image, cv2.COLOR_BGR2GRAY).astype(np.float32)
 
 
-def surface_mask(image: np.ndarray, court: Court | None = None) -> np.ndarray:
+def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -> np.ndarray:
     """The playing surface: pixels of the frame's dominant surface colour, closed over lines and
     players, as the convex hull of the large components (a court seen in perspective is
     convex), grown by a margin so that boundary lines stay inside.
 
     The dominant colour is the peak of the (a, b) chroma histogram of the smooth pixels of the
     lower two thirds of the frame, or of their luminance for a grey frame (without the bottom
-    band, see :data:`GREY_BAND_END`); the court's surface colours are not needed.
+    band, see :data:`GREY_BAND_END`); the court's surface colours are not needed. ``rank`` 1, 2,
+    ... takes the histogram's next peaks instead (the next most common surfaces, e.g. the court
+    when a hall floor in front of the camera outnumbers it); an empty mask when there are no
+    more (:data:`SURFACE_PEAK_SHARE`).
     """
     h, w = image.shape[:2]
     full_h, full_w = h, w
@@ -144,15 +150,20 @@ def surface_mask(image: np.ndarray, court: Court | None = None) -> np.ndarray:
         band = slice(h // 3, int(GREY_BAND_END * h))
         lower = _smooth_part(gray[band].ravel(), smooth[band].ravel())
         hist = np.bincount(np.clip(lower, 0, 255).astype(np.int64) // 8, minlength=32)
-        peak = (int(np.argmax(hist)) + 0.5) * 8
-        close = np.abs(gray - peak) < 24
+        peak = _histogram_peak(hist.astype(np.float32)[None, :], rank, 3)
+        if peak is None:
+            return np.zeros((full_h, full_w), bool)
+        close = np.abs(gray - (peak[1] + 0.5) * 8) < 24
     else:
         lab = cv2.cvtColor(image, cv2.COLOR_BGR2LAB)
         ab = lab[..., 1:].astype(np.int64) // 4
         lower = _smooth_part(ab[h // 3:].reshape(-1, 2), smooth[h // 3:].ravel())
         hist = np.bincount(lower[:, 0] * 64 + lower[:, 1], minlength=64 * 64).reshape(64, 64)
         hist = cv2.GaussianBlur(hist.astype(np.float32), (5, 5), 1.0)
-        ia, ib = np.unravel_index(int(np.argmax(hist)), hist.shape)
+        peak = _histogram_peak(hist, rank, 5)
+        if peak is None:
+            return np.zeros((full_h, full_w), bool)
+        ia, ib = peak
         da = lab[..., 1].astype(np.float32) - (ia * 4 + 2)
         db = lab[..., 2].astype(np.float32) - (ib * 4 + 2)
         close = da * da + db * db < SURFACE_CHROMA**2
@@ -187,6 +198,23 @@ def _smooth(gray: np.ndarray) -> np.ndarray:
     mean = cv2.blur(gray, (5, 5))
     var = cv2.blur(gray * gray, (5, 5)) - mean * mean
     return var < SMOOTH_STD**2
+
+
+def _histogram_peak(hist: np.ndarray, rank: int, size: int) -> tuple[int, int] | None:
+    """The bin (row, column) of the ``rank``-th highest local maximum of a 2-D histogram (over
+    ``size`` x ``size`` bins), or None when it has no such peak of at least
+    :data:`SURFACE_PEAK_SHARE` of the highest."""
+    if rank == 0:  # the highest bin
+        row, col = np.unravel_index(int(np.argmax(hist)), hist.shape)
+        return int(row), int(col)
+    kernel = np.ones((1 if hist.shape[0] == 1 else size, size), np.uint8)
+    peaks = np.argwhere((hist >= cv2.dilate(hist, kernel)) & (hist > 0))
+    heights = hist[peaks[:, 0], peaks[:, 1]]
+    order = np.argsort(-heights, kind="stable")
+    peaks, heights = peaks[order], heights[order]
+    if rank >= len(peaks) or heights[rank] < SURFACE_PEAK_SHARE * heights[0]:
+        return None
+    return int(peaks[rank, 0]), int(peaks[rank, 1])
 
 
 def _smooth_part(values: np.ndarray, smooth: np.ndarray) -> np.ndarray:
@@ -251,6 +279,12 @@ def _ridge(gray: np.ndarray, scales: tuple[float, ...], slope_weight: float | No
     return best, which, hessians
 
 
+def frame_ridge(image: np.ndarray) -> tuple:
+    """The ridge of a frame at :data:`RIDGE_SCALES` as :func:`line_evidence` uses it (strength,
+    scale index, Hessians): the same whatever surface the line pixels are taken on."""
+    return _ridge(to_gray(image), RIDGE_SCALES, None)
+
+
 def _normals_at(which: np.ndarray, hessians: list[tuple[np.ndarray, ...]], ys: np.ndarray,
                 xs: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
     """(H, W, 2) ridge normals at the pixels (ys, xs), zero elsewhere."""
@@ -313,15 +347,17 @@ def _non_max_suppression(strength: np.ndarray, normal: np.ndarray,
 
 
 def line_evidence(image: np.ndarray, court: Court | None = None,
-                  side_contrast: float | None = None) -> LineEvidence:
-    """Line pixels of a frame: ridge strength, thinned line pixels within the playing surface,
-    their distance transform and normals (at candidate pixels only). ``side_contrast``
-    (default :data:`SIDE_CONTRAST`) turns on the two-sided test of
-    :func:`darker_on_both_sides`."""
+                  side_contrast: float | None = None, surface_rank: int = 0,
+                  ridge: tuple | None = None) -> LineEvidence:
+    """Line pixels of a frame: ridge strength, thinned line pixels within the playing surface
+    (:func:`surface_mask` of ``surface_rank``), their distance transform and normals (at
+    candidate pixels only). ``side_contrast`` (default :data:`SIDE_CONTRAST`) turns on the
+    two-sided test of :func:`darker_on_both_sides`; ``ridge``: the frame's :func:`frame_ridge`
+    when already computed (for another surface)."""
     side_contrast = SIDE_CONTRAST if side_contrast is None else side_contrast
     gray = to_gray(image)
-    field_mask = surface_mask(image, court)
-    strength, which, hessians = _ridge(gray, RIDGE_SCALES, None)
+    field_mask = surface_mask(image, court, surface_rank)
+    strength, which, hessians = ridge or frame_ridge(image)
     inside = strength[field_mask][::7]  # a robust spread needs no more than a sample
     if inside.size:
         med = float(np.median(inside))

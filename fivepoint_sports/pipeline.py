@@ -1,12 +1,13 @@
 """Automatic calibration of one frame: court lines, the court model fitted to them, the
 off-plane reference point, and Chen's five-point solve over all the points found.
 
-``calibrate_image`` runs, in order: line pixels and lines (:mod:`.detection`), the court model's
-registration and its sub-pixel refinement against the line pixels (:mod:`.registration`), the
-keypoints the image confirms, the off-plane points measured where the ground calibration
-predicts them (:mod:`.posts`), and, when one is found, the five-point solve and a joint
-refinement over the line samples and the points. Its result says how it went (``status``) and
-which method gave the camera (``method``).
+``calibrate_image`` runs, in order: line pixels and lines (:mod:`.detection`) on the playing
+surface of the frame's most common colour (when that gives no court, of the next colours), the
+court model's registration and its sub-pixel refinement against the line pixels
+(:mod:`.registration`), the keypoints the image confirms, the off-plane points measured where
+the ground calibration predicts them (:mod:`.posts`), and, when one is found, the five-point
+solve and a joint refinement over the line samples and the points. Its result says how it went
+(``status``) and which method gave the camera (``method``).
 """
 
 from __future__ import annotations
@@ -22,7 +23,14 @@ import numpy as np
 from .calibration import calibrate_points
 from .camera import Camera
 from .courts import Court
-from .detection import detect_ellipse, detect_lines, group_by_direction, line_evidence
+from .detection import (
+    LineEvidence,
+    detect_ellipse,
+    detect_lines,
+    frame_ridge,
+    group_by_direction,
+    line_evidence,
+)
 from .errors import DegenerateConfigurationError
 from .posts import fit_features, measure_reference_points, smoothed_gray
 from .refinement import refine_point_to_line
@@ -37,6 +45,12 @@ from .registration import (
     ridge_floor,
 )
 
+#: playing-surface colours tried, most common first (``surface_mask``'s rank): when the first
+#: gives no court fit, the next ones are, and the fit with the highest matched fraction is
+#: kept. Before the badminton side camera's court, the hall floor in front of it, a dark grey
+#: and the court's green (whose mask misses the court's shadowed half) come; the 4th colour,
+#: the court's surround, gave every right fit (matched 0.86-0.90; wrong fits 0.35-0.65)
+SURFACE_CANDIDATES = 4
 #: a fit is trusted when at least this share of the model samples in view found a line pixel,
 MIN_MATCHED_FRACTION = 0.35
 #: and at least this many did
@@ -161,11 +175,34 @@ def _calibrate(image: np.ndarray, court: Court, principal_point: Any, model: Mod
     pp = np.array([w / 2.0, h / 2.0]) if principal_point is None \
         else np.asarray(principal_point, dtype=float)
     model = model or model_lines(court)
-    evidence = line_evidence(image, court)
+    ridge = frame_ridge(image)  # the same for every surface
+    result = _calibrate_surface(image, line_evidence(image, court, ridge=ridge), court, pp,
+                                model, find_reference, keep_debug)
+    if not result.ok:
+        # the most common smooth colour need not be the court's (a hall floor in front of a side
+        # camera): the next ones, and the fit that the image confirms best
+        fits = []
+        for rank in range(1, SURFACE_CANDIDATES):
+            evidence = line_evidence(image, court, surface_rank=rank, ridge=ridge)
+            if not evidence.field.any():
+                break  # no further surface colour
+            fit = _calibrate_surface(image, evidence, court, pp, model, find_reference,
+                                     keep_debug)
+            if fit.ok:
+                fits.append(fit)
+        if fits:
+            result = max(fits, key=lambda fit: fit.matched_fraction)
+    result.time_s = time.perf_counter() - t0
+    return result
+
+
+def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, pp: np.ndarray,
+                       model: ModelLines, find_reference: bool, keep_debug: bool) -> FrameResult:
+    """:func:`calibrate_image` on the line evidence of one playing-surface colour."""
+    h, w = image.shape[:2]
     debug: dict[str, Any] = {"evidence": evidence} if keep_debug else {}
 
     def done(result: FrameResult) -> FrameResult:
-        result.time_s = time.perf_counter() - t0
         result.debug = debug
         return result
 

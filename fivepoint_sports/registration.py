@@ -27,7 +27,7 @@ import numpy as np
 
 from .calibration import camera_from_homography
 from .camera import Camera
-from .courts import Court
+from .courts import Court, CourtLine
 from .detection import ImageEllipse, ImageLine, LineEvidence
 from .errors import DegenerateConfigurationError
 from .geometry import homographies_from_four
@@ -62,8 +62,9 @@ AGREEMENT_KEEP = 2000
 COARSE_KEEP = 64
 #: circles and arcs smaller than this (m) give no hypotheses (corner arcs, spots)
 CIRCLE_MIN_RADIUS = 3.0
-#: hypotheses from a circle refined besides the best ``top_k`` of all
-CIRCLE_KEEP = 2
+#: hypotheses from a circle refined besides the best ``top_k`` of all (WC14: ~60 -> 62-64 of
+#: 70 calibrated; the soccer camera behind a goal needs its 7th best; ~8 ms a refinement)
+CIRCLE_REFINE = 8
 #: search half-widths (px) of the successive line refinements
 REFINE_SCHEDULE = (24.0, 12.0, 6.0, 3.0)
 #: Levenberg-Marquardt iterations at each search but the last
@@ -232,77 +233,102 @@ def _point_direction(l: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 def circle_hypotheses(ellipse: ImageEllipse, fam_a: list[ImageLine], fam_b: list[ImageLine],
                       court: Court, model: ModelLines) -> np.ndarray:
-    """Homographies from a court circle seen as an ellipse, a line of constant x that crosses
-    it (a diameter such as the halfway line, or a chord such as the penalty area's line across
-    the penalty arc's circle) and one line of the other direction (e.g. a touchline).
+    """Homographies from a court circle (or arc) seen as an ellipse, a court line of constant x
+    that crosses it at painted points (a chord: a diameter such as the halfway line, or the
+    penalty area's front that the penalty arc ends on) and one more line.
 
-    The chord x = xl meets the ellipse in the images of (xl, yc +- d), d^2 = r^2 - (xl - xc)^2;
-    with the other line's crossing, the projective map along the chord is fixed, and with it
-    the vanishing point of its direction; that point's polar line is the diameter y = yc, which
-    meets the ellipse in the images of (xc +- r, yc): four points, no three collinear. Every
-    assignment is returned, to be pruned and scored like the line hypotheses.
+    The chord x = x0 meets the ellipse in the images of (x0, yc +- h), h^2 = r^2 - (x0 - xc)^2.
+    A line of the other direction (e.g. a touchline) crosses it at a third known point, which
+    fixes the projective map along it (a cross-ratio) and so the vanishing point of its
+    direction; a line parallel to it (another line of constant x) meets it at that vanishing
+    point directly. The point's polar line is the diameter y = yc, which meets the ellipse in
+    the images of (xc +- r, yc): four points, no three collinear. Every assignment is returned,
+    to be pruned and scored like the line hypotheses.
     """
     C = ellipse.conic / np.abs(ellipse.conic).max()
-    # the court side: (xc, yc, r, xl, d, y3, sign) for every chord x = xl of every circle, every
-    # other line y = y3 and both orders of the chord's two points
-    court_rows = []
-    for circle in court.lines:
-        if circle.kind not in ("circle", "arc") or circle.radius < CIRCLE_MIN_RADIUS:
-            continue
-        xc, yc, r = float(circle.centre[0]), float(circle.centre[1]), float(circle.radius)
-        for xl in model.x_levels:
-            if abs(xl - xc) < r - 1e-6:
-                d = math.sqrt(r * r - (xl - xc) ** 2)
-                court_rows += [(xc, yc, r, float(xl), d, float(y3), sign)
-                               for y3 in model.y_levels if abs(y3 - yc) > d + 1e-6
-                               for sign in (1.0, -1.0)]
-    # the image side: (P, D, ends, their parameters, the other line's crossing) for every chord
-    # line the ellipse cuts twice and every line of the other family
-    image_rows = []
+    chords = [(float(c.centre[0]), float(c.centre[1]), float(c.radius), x0,
+               math.sqrt(max(float(c.radius) ** 2 - (x0 - float(c.centre[0])) ** 2, 0.0)))
+              for c in court.lines if c.kind in ("circle", "arc")
+              and c.radius >= CIRCLE_MIN_RADIUS for x0 in _chords(c, model.x_levels)]
+    if not chords:
+        return np.zeros((0, 3, 3))
+    crossing_rows, parallel_rows = [], []  # the image side, per chord line
     for chord_family, other_family in ((fam_a, fam_b), (fam_b, fam_a)):
-        for ld in _order_family(chord_family):
+        lines = _order_family(chord_family)
+        for ld in lines:
             P, D = _point_direction(ld.homogeneous)
             ends = _line_conic(P, D, C)
             if len(ends) != 2:
                 continue
+            head = [*P, *D, *ends[0], *ends[1]]
+            s_ends = [float((ends[0] - P) @ D), float((ends[1] - P) @ D)]
             for lt in _order_family(other_family):
                 p3 = np.cross(ld.homogeneous, lt.homogeneous)
                 if abs(p3[2]) > 1e-12:
-                    image_rows.append(np.concatenate([P, D, ends[0], ends[1],
-                                                      [(ends[0] - P) @ D, (ends[1] - P) @ D,
-                                                       (p3[:2] / p3[2] - P) @ D]]))
-    if not court_rows or not image_rows:
+                    crossing_rows.append(head + s_ends + [float((p3[:2] / p3[2] - P) @ D)])
+            parallel_rows += [head + list(np.cross(ld.homogeneous, lp.homogeneous))
+                              for lp in lines if lp is not ld]
+    imgs, worlds = [], []
+    if crossing_rows:
+        # court side: (chord, other line y3, order of the chord's ends)
+        cr = np.array([(*ch, y3, sign) for ch in chords for y3 in model.y_levels
+                       if abs(y3 - ch[1]) > ch[4] + 1e-6 for sign in (1.0, -1.0)])[None]
+        ir = np.array(crossing_rows)[:, None, :]
+        P, D = ir[..., 0:2], ir[..., 2:4]
+        s1, s2, s3 = ir[..., 8], ir[..., 9], ir[..., 10]
+        yc, d, y3, sign = cr[..., 1], cr[..., 4], cr[..., 5], cr[..., 6]
+        y1, y2 = yc + sign * d, yc - sign * d
+        with np.errstate(all="ignore"):
+            # the vanishing point from the cross-ratio (y1, y2; y3, inf) = (s1, s2; s3, s_inf)
+            k = (y3 - y1) / (y3 - y2) * (s3 - s2) / (s3 - s1)
+            vp = np.concatenate([(1 - k)[..., None] * P + (s2 - k * s1)[..., None] * D,
+                                 (1 - k)[..., None]], axis=-1)
+        _circle_quads(C, vp, ir[..., 4:6], ir[..., 6:8], cr[..., :5], sign, imgs, worlds)
+    if parallel_rows:
+        cr = np.array([(*ch, sign) for ch in chords for sign in (1.0, -1.0)])[None]
+        ir = np.array(parallel_rows)[:, None, :]
+        vp = np.broadcast_to(ir[..., 8:11], (ir.shape[0], cr.shape[1], 3))
+        _circle_quads(C, vp, ir[..., 4:6], ir[..., 6:8], cr[..., :5], cr[..., 5], imgs, worlds)
+    if not imgs:
         return np.zeros((0, 3, 3))
-    cr = np.array(court_rows)[None, :, :]  # (1, Q, 7)
-    ir = np.array(image_rows)[:, None, :]  # (M, 1, 11)
-    xc, yc, r, xl, d, y3, sign = (cr[..., i] for i in range(7))
-    P, D, e0, e1 = ir[..., 0:2], ir[..., 2:4], ir[..., 4:6], ir[..., 6:8]
-    s1, s2, s3 = ir[..., 8], ir[..., 9], ir[..., 10]
-    y1, y2 = yc + sign * d, yc - sign * d
+    return homographies_from_four(np.concatenate(worlds), np.concatenate(imgs))
+
+
+def _circle_quads(C: np.ndarray, vp: np.ndarray, e0: np.ndarray, e1: np.ndarray,
+                  chord: np.ndarray, sign: np.ndarray, imgs: list, worlds: list) -> None:
+    """The four-point sets of :func:`circle_hypotheses`: for vanishing points ``vp`` (M, Q, 3)
+    of chord lines whose ellipse crossings are e0, e1 (M, 1, 2), the court chords (1, Q, 5:
+    xc, yc, r, x0, h) with the order of their ends ``sign`` (1, Q); appended to imgs, worlds."""
+    xc, yc, r, x0, h = (chord[..., i] for i in range(5))
     with np.errstate(all="ignore"):
-        # the chord's vanishing point from the cross-ratio (y1, y2; y3, inf) = (s1, s2; s3, s_inf)
-        k = (y3 - y1) / (y3 - y2) * (s3 - s2) / (s3 - s1)
-        vp = np.concatenate([(1 - k)[..., None] * P + (s2 - k * s1)[..., None] * D,
-                             (1 - k)[..., None]], axis=-1)  # (M, Q, 3)
-        polar = vp @ C.T  # C is symmetric
-        sides = _lines_conic(polar, C)  # (M, Q, 2, 2)
-    quads = []
-    worlds = []
+        sides = _lines_conic(vp @ C.T, C)  # the polar, the diameter y = yc: (M, Q, 2, 2)
+    shape = sides.shape[:2] + (2,)
+    img = np.stack([np.broadcast_to(e0, shape), sides[..., 0, :], np.broadcast_to(e1, shape),
+                    sides[..., 1, :]], axis=2).reshape(-1, 4, 2)
     for flip in (1.0, -1.0):
-        img = np.stack([np.broadcast_to(e0, sides.shape[:2] + (2,)), sides[..., 0, :],
-                        np.broadcast_to(e1, sides.shape[:2] + (2,)), sides[..., 1, :]], axis=2)
-        world = np.stack([np.stack([xl, y1], -1), np.stack([xc + flip * r, yc], -1),
-                          np.stack([xl, y2], -1), np.stack([xc - flip * r, yc], -1)], axis=2)
-        world = np.broadcast_to(world, img.shape)
-        quads.append(img.reshape(-1, 4, 2))
-        worlds.append(world.reshape(-1, 4, 2))
-    img, world = np.concatenate(quads), np.concatenate(worlds)
-    with np.errstate(invalid="ignore"):
-        keep = np.isfinite(img).all(axis=(1, 2)) & (_signed_area(img) * _signed_area(world) < 0)
-    if not keep.any():
-        return np.zeros((0, 3, 3))
-    img, world = img[keep], world[keep]
-    return homographies_from_four(world, img)
+        world = np.stack([np.stack([x0, yc + sign * h], -1), np.stack([xc + flip * r, yc], -1),
+                          np.stack([x0, yc - sign * h], -1), np.stack([xc - flip * r, yc], -1)],
+                         axis=2)
+        world = np.broadcast_to(world, shape[:2] + (4, 2)).reshape(-1, 4, 2)
+        with np.errstate(invalid="ignore"):
+            keep = np.isfinite(img).all(axis=(1, 2)) & \
+                (_signed_area(img) * _signed_area(world) < 0)
+        imgs.append(img[keep])
+        worlds.append(world[keep])
+
+
+def _chords(circle: CourtLine, x_levels: np.ndarray) -> list[float]:
+    """The court lines of constant x (their x) that meet a circle at painted points: a circle's
+    diameter, and the line an arc's two ends lie on (a penalty arc's penalty-area front)."""
+    xc, r = float(circle.centre[0]), float(circle.radius)
+    if circle.kind == "circle":
+        wanted = xc
+    else:
+        ends = xc + r * np.cos(np.radians([circle.start_deg, circle.end_deg]))
+        if abs(ends[0] - ends[1]) > 1e-6:
+            return []
+        wanted = float(ends.mean())
+    return [float(x) for x in x_levels if abs(x - wanted) < 1e-6]
 
 
 def _det3(M: np.ndarray) -> np.ndarray:
@@ -547,7 +573,8 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
                    court: Court, principal_point: np.ndarray, model: ModelLines | None = None,
                    top_k: int = 4, ellipse: ImageEllipse | None = None) -> list[Registration]:
     """Cameras that explain the line pixels, best first (empty when no hypothesis survives):
-    the ``top_k`` best hypotheses, each refined, near-duplicates merged."""
+    the ``top_k`` best hypotheses and the :data:`CIRCLE_REFINE` best circle hypotheses, each
+    refined, implausible refined cameras dropped and near-duplicates merged."""
     model = model or model_lines(court)
     h, w = evidence.shape
     Hs = enumerate_hypotheses(families[0], families[1], model)
@@ -562,33 +589,38 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     Hs, circular = Hs[ok], np.arange(n_all)[ok] >= from_lines
     if not len(Hs):
         return []
+    gain = line_gain(evidence)
+    # a circle's hypotheses are only as good as its ellipse's fit (a short arc's puts the far
+    # side of the view some 20 px off) and can score below look-alikes until refined: the best
+    # of them are refined whatever the others score
+    Hc = Hs[circular]
+    if len(Hc):
+        Hc = Hc[np.argsort(-score_hypotheses(Hc, evidence, model, gain=gain) * agreement_factor(
+            surface_agreement(Hc, evidence, court)))[:CIRCLE_REFINE]]
     # coarse samples for all, the full ones for the best
     coarse = _coarse(model)
-    gain = line_gain(evidence)
     scores = score_hypotheses(Hs, evidence, coarse, gain=gain)
     if len(Hs) > AGREEMENT_KEEP:  # the agreement only for the best of the coarse scores
         top = np.argsort(-scores)[:AGREEMENT_KEEP]
-        Hs, scores, circular = Hs[top], scores[top], circular[top]
+        Hs, scores = Hs[top], scores[top]
     scores = scores * agreement_factor(surface_agreement(Hs, evidence, court))
-    keep = np.argsort(-scores)[:COARSE_KEEP]
-    # a circle's hypotheses are only as good as its ellipse's fit: the best of them are
-    # refined whatever their first score
-    keep = np.union1d(keep, np.flatnonzero(circular)[np.argsort(-scores[circular])[
-        :CIRCLE_KEEP]])
-    Hs, circular = Hs[keep], circular[keep]
+    Hs = Hs[np.argsort(-scores)[:COARSE_KEEP]]
     scores = score_hypotheses(Hs, evidence, model, gain=gain) * agreement_factor(
         surface_agreement(Hs, evidence, court))
-    order = np.argsort(-scores)
-    chosen = list(order[:top_k]) + [k for k in order[top_k:] if circular[k]][:CIRCLE_KEEP]
     found: list[Registration] = []
     min_ridge = ridge_floor(evidence)
-    for k in chosen:
+    for H0 in np.concatenate([Hs[np.argsort(-scores)[:top_k]], Hc]):
         try:
-            cam = camera_from_homography(Hs[k], principal_point)
+            cam = camera_from_homography(H0, principal_point)
         except DegenerateConfigurationError:
             continue
         cam, matches = refine_camera_to_lines(cam, evidence, model, min_ridge)
         cam = canonical_camera(cam, court)
+        if not plausible(cam.homography[None], principal_point, (w, h), court)[0]:
+            # the refinement can slide into a camera the hypotheses were pruned of: one on the
+            # ground projects every court line onto the horizon, where one image line explains
+            # them all
+            continue
         if any(np.linalg.norm(cam.centre - r.camera.centre) < 0.5 and
                abs(cam.focal_px / r.camera.focal_px - 1) < 0.02 for r in found):
             continue

@@ -90,6 +90,26 @@ def test_grey_surface_mask_picks_the_court_not_the_crowd(seed: int) -> None:
     assert mask[195:335, 85:555].mean() > 0.98  # the court
     assert mask[:120].mean() < 0.05 and mask[400:].mean() < 0.05  # neither crowd
 
+
+def test_surface_mask_of_the_next_colours() -> None:
+    # a side camera's view: a hall floor in front of it (the most common colour), the court
+    # and its surround further off; the next peaks of the colour histogram are the others
+    rng = np.random.default_rng(0)
+    h, w = 480, 640
+    img = np.empty((h, w, 3), np.float32)
+    img[:120] = np.stack([_crowd(rng, (120, w), 110.0) for _ in range(3)], axis=-1)
+    img[120:300] = (150, 70, 30)  # blue surround (BGR)
+    img[150:280, 100:540] = (70, 140, 40)  # green court
+    img[300:] = (90, 150, 200)  # wooden floor
+    img += rng.normal(0, 1.5, img.shape)
+    img = np.clip(img, 0, 255).astype(np.uint8)
+    assert surface_mask(img)[330:].mean() > 0.95  # the floor wins
+    masks = [surface_mask(img, rank=k) for k in (1, 2)]
+    court = [m[155:275, 105:535].mean() for m in masks]
+    assert max(court) > 0.98 and all(m[360:].mean() < 0.05 for m in masks)
+    assert not surface_mask(img, rank=3).any()  # there is no fourth colour
+
+
 def test_lines_split_into_two_vanishing_directions() -> None:
     img = _field()
     vp1, vp2 = np.array([2000.0, 40.0]), np.array([-900.0, 60.0])

@@ -10,7 +10,7 @@ from conftest import rotation_error_deg
 from fivepoint_sports import load_court
 from fivepoint_sports.camera_paths import broadcast_camera_path
 from fivepoint_sports.pipeline import calibrate_image
-from fivepoint_sports.render import render_frame
+from fivepoint_sports.render import get_renderer, render_frame, simulate_people
 
 SPORTS = ("soccer", "tennis", "volleyball", "badminton", "basketball")
 CASES = [(sport, seed, frame) for sport in SPORTS for seed, frame in ((5, 0), (6, 60))]
@@ -37,3 +37,26 @@ def test_rendered_frame(sport: str, seed: int, frame: int) -> None:
     errors = [np.hypot(*(np.subtract(uv, seen[n]))) for n, uv in result.keypoints.items()
               if n in seen]
     assert errors and np.median(errors) < 2.0
+
+
+#: cut-away cameras of the pipeline benchmark's clips (seed 1) that no frame of calibrated: the
+#: badminton side camera (the wooden hall floor in front of it is the most common colour) and
+#: the soccer camera high behind a goal (a penalty arc, the penalty-area front and the halfway
+#: line, no line of the other direction)
+CLIP_CASES = [("badminton", 80, "side"), ("soccer", 90, "high_behind_left")]
+
+
+@pytest.mark.parametrize(("sport", "frame", "rig"), CLIP_CASES)
+def test_cut_away_camera_of_a_clip(sport: str, frame: int, rig: str) -> None:
+    court = load_court(sport)
+    path = broadcast_camera_path(court, 120, seed=1)
+    assert path.rig[frame] == rig
+    truth = path.cameras[frame]
+    people = simulate_people(court, path.play, path.fps, seed=1)[frame]
+    image, _ = get_renderer(court, (1280, 720), seed=1).render(
+        truth, people, frame / path.fps, frame_index=frame, look=rig)
+    result = calibrate_image(image, court)
+    assert result.ok, result.status
+    cam = result.camera
+    assert abs(cam.focal_px / truth.focal_px - 1) < 0.01
+    assert np.linalg.norm(cam.centre - truth.centre) < 0.01 * np.linalg.norm(truth.centre)
