@@ -65,6 +65,8 @@ CIRCLE_MIN_RADIUS = 3.0
 #: hypotheses from a circle refined besides the best ``top_k`` of all (WC14: ~60 -> 62-64 of
 #: 70 calibrated; the soccer camera behind a goal needs its 7th best; ~8 ms a refinement)
 CIRCLE_REFINE = 8
+#: hypotheses mapping the court's corners this close (px) are refined once
+DISTINCT_PX = 4.0
 #: search half-widths (px) of the successive line refinements
 REFINE_SCHEDULE = (24.0, 12.0, 6.0, 3.0)
 #: Levenberg-Marquardt iterations at each search but the last
@@ -609,7 +611,7 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         surface_agreement(Hs, evidence, court))
     found: list[Registration] = []
     min_ridge = ridge_floor(evidence)
-    for H0 in np.concatenate([Hs[np.argsort(-scores)[:top_k]], Hc]):
+    for H0 in _distinct(np.concatenate([Hs[np.argsort(-scores)[:top_k]], Hc]), court):
         try:
             cam = camera_from_homography(H0, principal_point)
         except DegenerateConfigurationError:
@@ -630,6 +632,24 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         final -= UNEXPLAINED_PENALTY * unexplained_support(cam, court, families, evidence.shape)
         found.append(Registration(cam, final, matches, n_all, len(Hs)))
     return sorted(found, key=lambda r: -r.score)
+
+
+def _distinct(Hs: np.ndarray, court: Court, px: float = DISTINCT_PX) -> np.ndarray:
+    """The homographies, in order, without those that map the court's corners within ``px``
+    of an earlier one's (or of its half-turn's): they would refine to the same camera."""
+    if len(Hs) < 2:
+        return Hs
+    corners = np.array([[sx * court.length / 2, sy * court.width / 2, 1.0]
+                        for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
+    with np.errstate(all="ignore"):
+        q = np.einsum("kij,nj->kni", Hs, corners)
+        uv = q[..., :2] / q[..., 2:]
+    kept: list[int] = []
+    for k in range(len(Hs)):
+        if not any(np.nanmax(np.abs(uv[k] - uv[j])) < px or
+                   np.nanmax(np.abs(uv[k] - uv[j][[2, 3, 0, 1]])) < px for j in kept):
+            kept.append(k)
+    return Hs[kept]
 
 
 def unexplained_support(camera: Camera, court: Court,
