@@ -32,6 +32,14 @@ SURFACE_MARGIN = 0.015
 #: quarter of the frame's size) is below this: a floor or a pitch is smooth there, a crowd is
 #: not (VNL completeness 94 -> 99 %, point error p90 266 -> 4 px; WC14 58 -> 59 of 70)
 SMOOTH_STD = 6.0
+#: smooth pixels of the surface's hue (within this angle) and 0.4-2.5 times its chroma belong
+#: to it too: the surface in shade or in sun (a rendered tennis court half in shade: seeds 2-5,
+#: 5 -> 40 of 40 main-camera frames right; WC14 64 -> 66 of 70 calibrated, IoU_part > 0.8
+#: 55 -> 53, mean 78.8 -> 76.1 %; 0.6-1.7 keeps WC14 but only 12 of the 40 tennis frames);
+#: only for a surface of at least this chroma (a grey one has no hue)
+SHADE_HUE_DEG = 8.0
+SHADE_MIN_RATIO = 0.4
+SHADE_MIN_CHROMA = 15.0
 #: a further peak of the surface-colour histogram (``surface_mask(rank=...)``) must reach this
 #: share of the highest
 SURFACE_PEAK_SHARE = 0.1
@@ -167,6 +175,17 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
         da = lab[..., 1].astype(np.float32) - (ia * 4 + 2)
         db = lab[..., 2].astype(np.float32) - (ib * 4 + 2)
         close = da * da + db * db < SURFACE_CHROMA**2
+        # in shade (or sun) a surface keeps its hue; its chroma goes with its light
+        pa, pb = ia * 4 + 2 - 128.0, ib * 4 + 2 - 128.0
+        peak_chroma = math.hypot(pa, pb)
+        if peak_chroma >= SHADE_MIN_CHROMA:
+            a = lab[..., 1].astype(np.float32) - 128.0
+            b = lab[..., 2].astype(np.float32) - 128.0
+            along = (a * pa + b * pb) / peak_chroma  # chroma along the surface's hue
+            across = np.abs(a * pb - b * pa) / peak_chroma
+            close |= ((along >= SHADE_MIN_RATIO * peak_chroma)
+                      & (along <= peak_chroma / SHADE_MIN_RATIO)
+                      & (across <= math.tan(math.radians(SHADE_HUE_DEG)) * along) & smooth)
     small = close.astype(np.uint8)
     small = cv2.morphologyEx(small, cv2.MORPH_CLOSE,
                              cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (7, 7)))

@@ -60,3 +60,18 @@ def test_cut_away_camera_of_a_clip(sport: str, frame: int, rig: str) -> None:
     cam = result.camera
     assert abs(cam.focal_px / truth.focal_px - 1) < 0.01
     assert np.linalg.norm(cam.centre - truth.centre) < 0.01 * np.linalg.norm(truth.centre)
+
+
+def test_court_half_in_shade() -> None:
+    # a rendered tennis main camera whose far half lies in a stand's shadow: darker, less
+    # chroma, the same hue; the shaded half's lines must count or the fit slides to the near
+    # half (before: focal 62 % off, the camera 14 m too far)
+    court = load_court("tennis")
+    path = broadcast_camera_path(court, 1, seed=2)
+    truth = path.cameras[0]
+    image, _ = render_frame(court, truth, (1280, 720), seed=2, time_s=0.0)
+    result = calibrate_image(image, court)
+    assert result.ok, result.status
+    assert abs(result.camera.focal_px / truth.focal_px - 1) < 0.01
+    assert np.linalg.norm(result.camera.centre - truth.centre) < 0.01 * np.linalg.norm(
+        truth.centre)
