@@ -129,15 +129,20 @@ def test_lines_split_into_two_vanishing_directions() -> None:
         assert min(errs) < 15.0  # px, at vanishing points 1000-2000 px away
 
 
-def test_ellipse_of_a_circle_is_found() -> None:
-    img = _field()
-    cv2.ellipse(img, (320, 300), (180, 60), 3.0, 0, 360, (235, 235, 235), 3, cv2.LINE_AA)
+def _ellipse_params(img: np.ndarray) -> tuple:
+    """The ellipse the detector finds in a frame, as the pipeline calls it."""
     ev = line_evidence(np.clip(img, 0, 255).astype(np.uint8))
     lines = detect_lines(ev)
     group_by_direction(lines)
     e = detect_ellipse(ev, lines)
     assert e is not None
-    (cx, cy), (a2, b2), _ = e.params
+    return e.params
+
+
+def test_ellipse_of_a_circle_is_found() -> None:
+    img = _field()
+    cv2.ellipse(img, (320, 300), (180, 60), 3.0, 0, 360, (235, 235, 235), 3, cv2.LINE_AA)
+    (cx, cy), (a2, b2), _ = _ellipse_params(img)
     assert (cx, cy) == pytest.approx((320, 300), abs=2.0)
     assert sorted((a2 / 2, b2 / 2)) == pytest.approx([60, 180], abs=3.0)
 
@@ -165,12 +170,7 @@ def test_flat_centre_circle_among_straight_lines(seed: int) -> None:
         px, py = centre[0] + axes[0] * np.cos(t), centre[1] + axes[1] * np.sin(t)
         cv2.rectangle(img, (int(px - 8), int(py - 40)), (int(px + 8), int(py + 5)), (30, 30, 160),
                       -1)
-    ev = line_evidence(np.clip(img, 0, 255).astype(np.uint8))
-    lines = detect_lines(ev)
-    group_by_direction(lines)
-    e = detect_ellipse(ev, lines)
-    assert e is not None
-    (cx, cy), (a2, b2), _ = e.params
+    (cx, cy), (a2, b2), _ = _ellipse_params(img)
     assert (cx, cy) == pytest.approx(centre, abs=2.5)
     assert sorted((a2 / 2, b2 / 2)) == pytest.approx(sorted(axes), abs=3.0)
 
