@@ -17,10 +17,11 @@ What it measures (one table; every figure printed beside its target)
   ``court_points_m`` at Z = 0; median, 90th percentile and mean over all annotated points
   (visibility 1 and 2).
 * **Renders** (``fivepoint_sports.render.render_clip``, one short clip per sport with a fixed
-  seed, 1280 x 720, in a temporary folder): completeness, keypoint error (the named keypoints we
-  report against the visible truth points, median px), reprojection error (our camera projecting
-  every visible truth point, median px), focal (median relative), position (median m) and
-  rotation (median deg) errors against the true camera.
+  seed, or one per seed of ``--render-seeds`` pooled, 1280 x 720, in a temporary folder):
+  completeness, keypoint error (the named keypoints we report against the visible truth points,
+  median px), reprojection error (our camera projecting every visible truth point, median px),
+  focal (median relative), position (median m) and rotation (median deg) errors against the true
+  camera.
 * **Time per frame** of ``calibrate_image`` (wall clock around the call), median and 90th
   percentile, per dataset.
 
@@ -40,6 +41,7 @@ Run
 ---
     python benchmarks/real_data.py                 # everything (renders: 20 frames per sport)
     python benchmarks/real_data.py --quick         # renders: 10 frames per sport
+    python benchmarks/real_data.py --skip wc14 vnl --render-seeds 2016 2 3 4 5   # more rigs
     python benchmarks/real_data.py --limit 10      # at most 10 frames per dataset
     python benchmarks/real_data.py --markdown --out /tmp/bench
     python benchmarks/real_data.py --self-test exact
@@ -53,6 +55,7 @@ from __future__ import annotations
 import argparse
 import csv
 import inspect
+import itertools
 import json
 import math
 import platform
@@ -446,19 +449,19 @@ def _call_render(render_clip: Callable[..., Any], sport: str, path: Path, frames
 
 
 def run_renders(calib: Calibrator, n_frames: int, limit: int | None, tmp: Path,
-                log: Callable[[FrameOutcome], None]) -> tuple[dict[str, list[FrameOutcome]],
-                                                             dict[str, str]]:
-    """Render one clip per sport and calibrate every frame.  Returns outcomes per sport and a
-    note per sport that could not be done."""
+                log: Callable[[FrameOutcome], None], seeds: tuple[int, ...] = (RENDER_SEED,),
+                ) -> tuple[dict[str, list[FrameOutcome]], dict[str, str]]:
+    """Render one clip per sport and seed and calibrate every frame.  Returns outcomes per
+    sport (all seeds pooled) and a note per sport that could not be done."""
     from fivepoint_sports.render import render_clip
 
     outs: dict[str, list[FrameOutcome]] = {}
     notes: dict[str, str] = {}
     frames = min(n_frames, limit) if limit else n_frames
-    for sport in SPORTS:
-        path = tmp / f"{sport}.mp4"
+    for sport, seed in itertools.product(SPORTS, seeds):
+        path = tmp / f"{sport}_{seed}.mp4"
         try:
-            _call_render(render_clip, sport, path, frames, RENDER_SEED, RENDER_SIZE)
+            _call_render(render_clip, sport, path, frames, seed, RENDER_SIZE)
             rows = read_camera_csv(path.with_name(f"{path.stem}_truth.csv"))
             truth_json = json.loads(path.with_name(f"{path.stem}_truth.json").read_text())
             court = load_court(sport)
@@ -476,7 +479,8 @@ def run_renders(calib: Calibrator, n_frames: int, limit: int | None, tmp: Path,
                    if len(p) < 3 or bool(p[2])}
             pts = {n: p for n, p in pts.items() if n in court.keypoints}
             size = (image.shape[1], image.shape[0]) if ok else RENDER_SIZE
-            truth = Truth(sport, str(index), size, H=cam.homography if cam else None,
+            name = f"{seed}:{index}" if len(seeds) > 1 else str(index)
+            truth = Truth(sport, name, size, H=cam.homography if cam else None,
                           camera=cam, camera_checked=cam is not None, points=pts,
                           points_m={n: court.keypoints[n] for n in pts})
             out = calibrate(calib, image if ok else None, court, truth)
@@ -496,7 +500,7 @@ def run_renders(calib: Calibrator, n_frames: int, limit: int | None, tmp: Path,
         cap.release()
         if not sport_outs:
             notes[sport] = "the clip had no frames"
-        outs[sport] = sport_outs
+        outs.setdefault(sport, []).extend(sport_outs)
     return outs, notes
 
 
@@ -725,6 +729,9 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="self-test noise seed")
     parser.add_argument("--skip", nargs="*", default=[], choices=["wc14", "vnl", "renders"],
                         help="sections to leave out")
+    parser.add_argument("--render-seeds", type=int, nargs="+", default=[RENDER_SEED],
+                        help=f"render seeds, each a clip per sport, pooled (default "
+                             f"{RENDER_SEED}; e.g. 2016 2 3 4 5: other camera rigs and light)")
     args = parser.parse_args(argv)
 
     notes: list[str] = []
@@ -788,14 +795,16 @@ def main(argv: list[str] | None = None) -> int:
                 t0 = time.perf_counter()
                 with tempfile.TemporaryDirectory(prefix="fivepoint_renders_") as tmp:
                     per_sport, render_notes = run_renders(calib, n_frames, args.limit,
-                                                          Path(tmp), csv_out)
+                                                          Path(tmp), csv_out,
+                                                          tuple(args.render_seeds))
                 timings["renders"] = time.perf_counter() - t0
                 for sport in SPORTS:
                     if sport in render_notes:
                         rows.append(Row(f"render {sport}", "skipped", render_notes[sport]))
                     if per_sport.get(sport):
                         rows += render_rows(sport, per_sport[sport])
-                notes.append(f"renders: {n_frames} frames per sport, seed {RENDER_SEED}, "
+                seeds = ", ".join(map(str, args.render_seeds))
+                notes.append(f"renders: {n_frames} frames per sport and seed, seeds {seeds}, "
                              f"{RENDER_SIZE[0]} x {RENDER_SIZE[1]}, rendered into a temporary "
                              "folder (per-frame times are of calibrate_image alone)")
     finally:
