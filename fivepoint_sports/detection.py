@@ -85,7 +85,8 @@ class LineEvidence:
 
     ``ridge``: (H, W) float32 ridge strength; ``pixels``: (H, W) bool thinned line pixels;
     ``field``: (H, W) bool playing-surface mask; ``distance``: (H, W) float32 distance (px) to the
-    nearest line pixel; ``normal``: (H, W, 2) float32 unit normal across the ridge.
+    nearest line pixel; ``normal``: (H, W, 2) float32 unit normal across the ridge at the
+    candidate line pixels, zero elsewhere (:func:`ridge_strength` gives it everywhere).
     """
 
     ridge: np.ndarray
@@ -143,10 +144,11 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
 
     The dominant colour is the peak of the (a, b) chroma histogram of the smooth pixels of the
     lower two thirds of the frame, or of their luminance for a grey frame (without the bottom
-    band, see :data:`GREY_BAND_END`); the court's surface colours are not needed. ``rank`` 1, 2,
+    band, see :data:`GREY_BAND_END`); pixels of its hue in shade or sun count too
+    (:data:`SHADE_HUE_DEG`); the court's surface colours are not needed. ``rank`` 1, 2,
     ... takes the histogram's next peaks instead (the next most common surfaces, e.g. the court
-    when a hall floor in front of the camera outnumbers it); an empty mask when there are no
-    more (:data:`SURFACE_PEAK_SHARE`).
+    when a hall floor in front of the camera outnumbers it). The mask is empty when there is no
+    such peak (:data:`SURFACE_PEAK_SHARE`) or no large region of its colour.
     """
     h, w = image.shape[:2]
     full_h, full_w = h, w
@@ -540,7 +542,7 @@ def _best_vanishing_family(lines: list[ImageLine], tol: float) -> np.ndarray | N
     i, j = np.triu_indices(len(lines), 1)
     vps = np.cross(L[i], L[j])
     norm = np.linalg.norm(vps, axis=1)
-    vps, keep = vps[norm > 0] / norm[norm > 0, None], norm > 0
+    vps = vps[norm > 0] / norm[norm > 0, None]
     if not len(vps):
         return None
     to_vp = vps[:, None, :2] - vps[:, None, 2:] * mids[None]  # (P, n, 2)
@@ -548,7 +550,7 @@ def _best_vanishing_family(lines: list[ImageLine], tol: float) -> np.ndarray | N
     ok = np.abs(np.sum(dirs[None] * to_vp, axis=2)) >= math.cos(tol)
     scores = ok @ support
     k = int(np.argmax(scores))  # the first of equals, as pairs come in order
-    return ok[k] if scores[k] > 0 and keep.any() else None
+    return ok[k] if scores[k] > 0 else None
 
 
 def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
@@ -611,15 +613,6 @@ def _conic_from_params(params: tuple) -> np.ndarray:
     return conic
 
 
-def conic_distance(conic: np.ndarray, pts: np.ndarray) -> np.ndarray:
-    """First-order geometric distance (px) of (N, 2) points to a conic."""
-    ph = np.column_stack([pts, np.ones(len(pts))])
-    Cx = ph @ conic
-    alg = np.sum(Cx * ph, axis=1)
-    grad = 2.0 * np.hypot(Cx[:, 0], Cx[:, 1])
-    return np.abs(alg) / np.maximum(grad, 1e-12)
-
-
 def _arc_coverage(params: tuple, pts: np.ndarray, bins: int = 16) -> float:
     """Fraction of the ellipse's parametric angle (in ``bins`` sectors) that ``pts`` cover:
     a court circle's pixels run round it, pixels along straight edges that a thin ellipse
@@ -678,9 +671,7 @@ def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float
     counts = np.bincount(lab, minlength=n)
     starts = np.concatenate([[0], np.cumsum(counts)])
     arcs = []
-    for i in np.flatnonzero(counts >= 40):
-        if i == 0:
-            continue
+    for i in np.flatnonzero(counts >= 40):  # label 0, the background, holds no free pixel
         comp = pts[order[starts[i]:starts[i + 1]]]
         if np.ptp(comp, axis=0).max() < 0.04 * w:
             continue

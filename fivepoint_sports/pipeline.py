@@ -39,6 +39,7 @@ from .registration import (
     ModelLines,
     Registration,
     canonical_camera,
+    circle_chords,
     match_samples,
     model_lines,
     register_court,
@@ -212,8 +213,7 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
     families = group_by_direction(lines)
     if keep_debug:
         debug["lines"] = lines
-    has_circle = any(line.kind == "circle" for line in court.lines)
-    ellipse = detect_ellipse(evidence, lines) if has_circle else None
+    ellipse = detect_ellipse(evidence, lines) if circle_chords(court, model) else None
     if keep_debug:
         debug["ellipse"] = ellipse
     if not families[0] or not families[1]:

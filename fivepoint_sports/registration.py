@@ -193,12 +193,6 @@ def enumerate_hypotheses(fam_a: list[ImageLine], fam_b: list[ImageLine],
     return np.concatenate(Hs) if Hs else np.zeros((0, 3, 3))
 
 
-def _area4(q: np.ndarray) -> float:
-    """Twice the signed area of one quadrilateral (4, 2), in plain floats."""
-    (x0, y0), (x1, y1), (x2, y2), (x3, y3) = q.tolist()
-    return x0 * y1 - x1 * y0 + x1 * y2 - x2 * y1 + x2 * y3 - x3 * y2 + x3 * y0 - x0 * y3
-
-
 def _line_conic(P: np.ndarray, D: np.ndarray, C: np.ndarray) -> list[np.ndarray]:
     """Points P + t D on a conic C (0, 1 or 2 of them)."""
     Ph, Dh = np.append(P, 1.0), np.append(D, 0.0)
@@ -248,10 +242,7 @@ def circle_hypotheses(ellipse: ImageEllipse, fam_a: list[ImageLine], fam_b: list
     to be pruned and scored like the line hypotheses.
     """
     C = ellipse.conic / np.abs(ellipse.conic).max()
-    chords = [(float(c.centre[0]), float(c.centre[1]), float(c.radius), x0,
-               math.sqrt(max(float(c.radius) ** 2 - (x0 - float(c.centre[0])) ** 2, 0.0)))
-              for c in court.lines if c.kind in ("circle", "arc")
-              and c.radius >= CIRCLE_MIN_RADIUS for x0 in _chords(c, model.x_levels)]
+    chords = circle_chords(court, model)
     if not chords:
         return np.zeros((0, 3, 3))
     crossing_rows, parallel_rows = [], []  # the image side, per chord line
@@ -317,6 +308,17 @@ def _circle_quads(C: np.ndarray, vp: np.ndarray, e0: np.ndarray, e1: np.ndarray,
                 (_signed_area(img) * _signed_area(world) < 0)
         imgs.append(img[keep])
         worlds.append(world[keep])
+
+
+def circle_chords(court: Court, model: ModelLines) -> list[tuple[float, ...]]:
+    """The (xc, yc, r, x0, h) of every court circle or arc (of radius at least
+    :data:`CIRCLE_MIN_RADIUS`) and court line x = x0 that meets it at painted points (half-chord
+    h): what :func:`circle_hypotheses` can use; empty when the court has none, and then its
+    ellipse need not be looked for."""
+    return [(float(c.centre[0]), float(c.centre[1]), float(c.radius), x0,
+             math.sqrt(max(float(c.radius) ** 2 - (x0 - float(c.centre[0])) ** 2, 0.0)))
+            for c in court.lines if c.kind in ("circle", "arc")
+            and c.radius >= CIRCLE_MIN_RADIUS for x0 in _chords(c, model.x_levels)]
 
 
 def _chords(circle: CourtLine, x_levels: np.ndarray) -> list[float]:
@@ -541,10 +543,9 @@ def match_samples(camera: Camera, evidence: LineEvidence, model: ModelLines,
 
 
 def refine_camera_to_lines(camera: Camera, evidence: LineEvidence, model: ModelLines,
-                           min_ridge: float, schedule: tuple[float, ...] = (),
+                           min_ridge: float, schedule: tuple[float, ...] = REFINE_SCHEDULE,
                            ) -> tuple[Camera, LineMatches]:
     """Sub-pixel camera from the line pixels: match, adjust, shrink the search, repeat."""
-    schedule = schedule or REFINE_SCHEDULE
     for level, search in enumerate(schedule):
         matches = match_samples(camera, evidence, model, search, min_ridge)
         if len(matches.world) < 8:

@@ -147,7 +147,10 @@ def test_ellipse_of_a_circle_is_found() -> None:
     assert sorted((a2 / 2, b2 / 2)) == pytest.approx([60, 180], abs=3.0)
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2, 3, 4, 5, 6, 7, 9])
+@pytest.mark.parametrize("seed", [0, 1, 2, 3, 4, 5, 6, 7, 9] + [
+    pytest.param(s, marks=pytest.mark.xfail(strict=True, reason="players on both tips: the "
+                                            "major axis comes out 340 px, not 300"))
+    for s in (8, 10)])
 def test_flat_centre_circle_among_straight_lines(seed: int) -> None:
     # a broadcast centre-circle view: a flat ellipse (axis ratio 0.18) cut by the halfway line,
     # the far touchline above it and bright lettering on the boards behind; the circle's flat
