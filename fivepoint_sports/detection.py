@@ -154,9 +154,9 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
     full_h, full_w = h, w
     image = cv2.resize(image, (w // 4, h // 4), interpolation=cv2.INTER_AREA)
     h, w = image.shape[:2]
-    smooth = _smooth(to_gray(image))
+    gray = to_gray(image)
+    smooth = _smooth(gray)
     if image.ndim == 2 or _is_grey(image):
-        gray = to_gray(image)
         band = slice(h // 3, int(GREY_BAND_END * h))
         lower = _smooth_part(gray[band].ravel(), smooth[band].ravel())
         hist = np.bincount(np.clip(lower, 0, 255).astype(np.int64) // 8, minlength=32)

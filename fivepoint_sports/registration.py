@@ -247,7 +247,7 @@ def circle_hypotheses(ellipse: ImageEllipse, fam_a: list[ImageLine], fam_b: list
         return np.zeros((0, 3, 3))
     crossing_rows, parallel_rows = [], []  # the image side, per chord line
     for chord_family, other_family in ((fam_a, fam_b), (fam_b, fam_a)):
-        lines = _order_family(chord_family)
+        lines, others = _order_family(chord_family), _order_family(other_family)
         for ld in lines:
             P, D = _point_direction(ld.homogeneous)
             ends = _line_conic(P, D, C)
@@ -255,7 +255,7 @@ def circle_hypotheses(ellipse: ImageEllipse, fam_a: list[ImageLine], fam_b: list
                 continue
             head = [*P, *D, *ends[0], *ends[1]]
             s_ends = [float((ends[0] - P) @ D), float((ends[1] - P) @ D)]
-            for lt in _order_family(other_family):
+            for lt in others:
                 p3 = np.cross(ld.homogeneous, lt.homogeneous)
                 if abs(p3[2]) > 1e-12:
                     crossing_rows.append(head + s_ends + [float((p3[:2] / p3[2] - P) @ D)])
