@@ -60,6 +60,8 @@ ELLIPSE_MAX_NORMAL_DEG = 15.0
 ELLIPSE_REFIT_TOLS = (4.0, 2.0, 1.0, 1.0)
 #: candidates refitted, the best by a first count at the widest tolerance
 ELLIPSE_REFIT_KEEP = 8
+#: random 5-pixel samples per arc for its ellipse by consensus
+ELLIPSE_TRIALS = 200
 #: Gaussian scales (px) of the ridge detector: lines from ~2 to ~10 px wide
 RIDGE_SCALES = (1.2, 2.4)
 #: a line pixel's ridge strength must exceed this many robust deviations of the field's
@@ -103,7 +105,8 @@ class LineEvidence:
 @dataclass
 class ImageLine:
     """A straight image line ``n . x = c`` (unit normal n) fitted to line pixels, with the extent
-    of its support: endpoints (2, 2) and the number of pixels."""
+    of its support: endpoints (2, 2) and the number of pixels; ``bend``: the image diagonal
+    over the radius of curvature of its pixels (see :func:`bending`), about 0 if straight."""
 
     normal: np.ndarray
     offset: float
@@ -111,6 +114,7 @@ class ImageLine:
     support: int
     family: int = -1
     pixels: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)), repr=False)
+    bend: float = 0.0
 
     @property
     def homogeneous(self) -> np.ndarray:
@@ -410,6 +414,14 @@ MERGE_ANGLE_DEG = 2.0
 MERGE_OFFSET_PX = 6.0
 #: pixels within this distance (px) of a line are its support
 SUPPORT_PX = 2.0
+#: lines whose pixels bend on a radius below this many image diagonals are pieces of a court
+#: circle or arc, not straight court lines: on WC14, 201 of 218 such pieces and 7 of 327 straight
+#: lines (lens distortion) bend more
+MIN_LINE_RADIUS = 2.2
+#: a family's vanishing point lies at least this many image diagonals beyond its lines' ends
+VP_MIN_GAP = 0.05
+#: a painted line is this many grey levels brighter than the surface on each side (median)
+LINE_SIDE_CONTRAST = 4.0
 
 
 def _fit_line(pts: np.ndarray) -> tuple[np.ndarray, float]:
@@ -418,6 +430,16 @@ def _fit_line(pts: np.ndarray) -> tuple[np.ndarray, float]:
     _, _, vt = np.linalg.svd(pts - centre, full_matrices=False)
     n = vt[1]
     return n, float(n @ centre)
+
+
+def bending(pts: np.ndarray, normal: np.ndarray, offset: float) -> float:
+    """Curvature (1/px) of the parabola fitted to the points' offsets from the line ``normal .
+    x = offset`` along it: about 0 for a straight line, 1/radius for a piece of a circle."""
+    along = pts @ np.array([-normal[1], normal[0]])
+    half = max(float(np.ptp(along)) / 2.0, 1e-9)
+    t = (along - along.mean()) / half
+    quad = np.polyfit(t, pts @ normal - offset, 2)[0]
+    return float(abs(2.0 * quad) / half**2)
 
 
 def _contiguous_run(t: np.ndarray, seed_lo: float, seed_hi: float, max_gap: float,
@@ -503,7 +525,8 @@ def detect_lines(evidence: LineEvidence, max_lines: int = 24,
         if hi - lo < min_len or len(pts) < min_density * (hi - lo):
             continue
         ends = np.array([n * c + along * lo, n * c + along * hi])
-        lines.append(ImageLine(n, c, ends, int(len(pts)), pixels=pts))
+        lines.append(ImageLine(n, c, ends, int(len(pts)), pixels=pts,
+                               bend=bending(pts, n, c) * diag))
     lines.sort(key=lambda ln: -ln.support)
     unique: list[ImageLine] = []
     for ln in lines:
@@ -513,6 +536,32 @@ def detect_lines(evidence: LineEvidence, max_lines: int = 24,
         if not duplicate:
             unique.append(ln)
     return unique[:max_lines]
+
+
+def painted_lines(lines: list[ImageLine], image: np.ndarray,
+                  contrast: float | None = None) -> list[ImageLine]:
+    """The lines brighter than the surface on both sides (median over their pixels of the grey
+    level above the pixels 4 px away, at least ``contrast``, default
+    :data:`LINE_SIDE_CONTRAST`): a painted line is, the bright side of a shadow's edge or a
+    board's edge is not. On WC14, 99 % of court lines pass, shadow edges sit near 0. A grey
+    frame keeps all its lines: a white line on a light court is 1-4 grey levels above it
+    (VNL), as little as the shade's edge."""
+    if image.ndim == 2 or _is_grey(image):
+        return list(lines)
+    contrast = LINE_SIDE_CONTRAST if contrast is None else contrast
+    gray = cv2.GaussianBlur(to_gray(image), (0, 0), 1.0)
+    h, w = gray.shape
+    kept = []
+    for ln in lines:
+        p = ln.pixels
+        centre = gray[p[:, 1].astype(int), p[:, 0].astype(int)]
+        sides = []
+        for sign in (1.0, -1.0):
+            q = np.clip(np.rint(p + sign * 4.0 * ln.normal).astype(int), 0, [w - 1, h - 1])
+            sides.append(float(np.median(centre - gray[q[:, 1], q[:, 0]])))
+        if min(sides) >= contrast:
+            kept.append(ln)
+    return kept
 
 
 def vanishing_point(lines: list[ImageLine]) -> np.ndarray:
@@ -530,9 +579,25 @@ def _angle_to_vp(lines: list[ImageLine], vp: np.ndarray) -> np.ndarray:
     return np.arccos(np.clip(np.abs(np.sum(dirs * to_vp, axis=1)), 0.0, 1.0))
 
 
-def _best_vanishing_family(lines: list[ImageLine], tol: float) -> np.ndarray | None:
+def _beyond(lines: list[ImageLine], vps: np.ndarray, gap: float) -> np.ndarray:
+    """(P, n) whether each of P homogeneous points lies ``gap`` px or more beyond the ends of
+    each line: a court line's vanishing point lies beyond its far end by the height of the
+    horizon above it (at least 0.19 image diagonals on WC14), never on the painted segment, as
+    the crossing of two lines of different directions does."""
+    mids = np.array([ln.midpoint for ln in lines])
+    dirs = np.array([ln.direction for ln in lines])
+    half = np.array([ln.length for ln in lines]) / 2.0
+    w = vps[:, 2:]
+    finite = np.abs(w) > 1e-12
+    along = np.abs(np.einsum("pnk,nk->pn", vps[:, None, :2] - w[:, None] * mids[None], dirs))
+    return ~finite | (along >= (half + gap) * np.abs(w))
+
+
+def _best_vanishing_family(lines: list[ImageLine], tol: float, gap: float = 0.0
+                           ) -> np.ndarray | None:
     """Mask of the lines through the vanishing point of the pair of lines whose point gathers
-    the most support (lines within ``tol`` rad of pointing at it); None without a pair."""
+    the most support (lines within ``tol`` rad of pointing at it and ending ``gap`` px or more
+    before it); None without a pair."""
     if len(lines) < 2:
         return None
     L = np.array([ln.homogeneous for ln in lines])
@@ -542,42 +607,50 @@ def _best_vanishing_family(lines: list[ImageLine], tol: float) -> np.ndarray | N
     i, j = np.triu_indices(len(lines), 1)
     vps = np.cross(L[i], L[j])
     norm = np.linalg.norm(vps, axis=1)
-    vps = vps[norm > 0] / norm[norm > 0, None]
+    i, j, vps = i[norm > 0], j[norm > 0], vps[norm > 0] / norm[norm > 0, None]
     if not len(vps):
         return None
     to_vp = vps[:, None, :2] - vps[:, None, 2:] * mids[None]  # (P, n, 2)
     to_vp /= np.linalg.norm(to_vp, axis=2, keepdims=True) + 1e-300
     ok = np.abs(np.sum(dirs[None] * to_vp, axis=2)) >= math.cos(tol)
+    if gap > 0:
+        ok &= _beyond(lines, vps, gap)
+        pair = np.arange(len(vps))
+        ok &= (ok[pair, i] & ok[pair, j])[:, None]  # the pair's own lines end before it
     scores = ok @ support
     k = int(np.argmax(scores))  # the first of equals, as pairs come in order
     return ok[k] if scores[k] > 0 else None
 
 
 def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
+                       image_diagonal: float | None = None,
                        ) -> tuple[list[ImageLine], list[ImageLine]]:
     """Split lines into the two families of the court's directions, each through one vanishing
     point (possibly at infinity): RANSAC over pairs of lines, support-weighted, for the first
     point, then again over the lines left for the second. Returns the two families (largest
-    support first); lines in neither are dropped."""
+    support first); lines in neither are dropped, and so are pieces of circles
+    (:data:`MIN_LINE_RADIUS`). With ``image_diagonal``, a family's point lies
+    :data:`VP_MIN_GAP` diagonals or more beyond its lines' ends."""
     tol = math.radians(max_angle_deg)
-    remaining = list(lines)
+    gap = VP_MIN_GAP * image_diagonal if image_diagonal else 0.0
+    remaining = [ln for ln in lines if ln.bend * MIN_LINE_RADIUS < 1.0]
     families: list[list[ImageLine]] = []
     for _ in range(2):
-        best = _best_vanishing_family(remaining, tol)
-        if best is None:
-            if len(remaining) == 1 and not families:
-                families.append(remaining)
-                remaining = []
+        if not remaining:
             break
-        family = [ln for ln, k in zip(remaining, best) if k]
+        best = _best_vanishing_family(remaining, tol, gap)
+        if best is None:  # no two lines meet: a family of one (the halfway line of a centre view)
+            family = [max(remaining, key=lambda ln: ln.support)]
+        else:
+            family = [ln for ln, k in zip(remaining, best) if k]
         if len(family) >= 2:
             vp = vanishing_point(family)
             ok = _angle_to_vp(remaining, vp) <= tol
+            if gap > 0:
+                ok &= _beyond(remaining, vp[None], gap)[0]
             family = [ln for ln, k in zip(remaining, ok) if k] or family
         families.append(family)
         remaining = [ln for ln in remaining if all(ln is not f for f in family)]
-        if not remaining:
-            break
     while len(families) < 2:
         families.append([])
     for k, fam in enumerate(families):
@@ -640,6 +713,32 @@ def _on_conic(conic: np.ndarray, pts: np.ndarray, normals: np.ndarray, tol_px: f
     return (alg <= tol_px * grad) & (cos >= math.cos(math.radians(ELLIPSE_MAX_NORMAL_DEG)))
 
 
+def _consensus_ellipse(pts: np.ndarray, normals: np.ndarray, tol_px: float,
+                       rng: np.random.Generator, trials: int = ELLIPSE_TRIALS) -> np.ndarray | None:
+    """The points (M, 2) on the ellipse through 5 of them that most of them lie on and run
+    along (:func:`_on_conic`), RANSAC over ``trials`` samples; None without any ellipse."""
+    if len(pts) < 10:
+        return None
+    centre = pts.mean(axis=0)
+    scale = float(np.abs(pts - centre).max()) or 1.0
+    q = (pts - centre) / scale
+    pick = np.array([rng.choice(len(q), 5, replace=False) for _ in range(trials)])
+    x, y = q[pick, 0], q[pick, 1]  # (T, 5)
+    rows = np.stack([x * x, x * y, y * y, x, y, np.ones_like(x)], axis=-1)
+    a, b, c, d, e, f = np.moveaxis(np.linalg.svd(rows)[2][:, -1], -1, 0)
+    ellipse = b * b - 4 * a * c < 0
+    if not ellipse.any():
+        return None
+    conic = np.stack([a, b / 2, d / 2, b / 2, c, e / 2, d / 2, e / 2, f], -1).reshape(-1, 3, 3)
+    conic = conic[ellipse]
+    T = np.array([[1 / scale, 0, -centre[0] / scale], [0, 1 / scale, -centre[1] / scale],
+                  [0, 0, 1]])
+    conic = T.T @ conic @ T  # to pixel coordinates
+    on = _on_conic(conic, pts, normals, tol_px)
+    best = on[int(np.argmax(on.sum(axis=1)))]
+    return pts[best] if best.sum() >= 10 else None
+
+
 def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float = 2.0,
                    max_candidates: int = 12) -> ImageEllipse | None:
     """The best-supported ellipse among the line pixels that no straight court line explains (a
@@ -655,7 +754,7 @@ def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float
     free_mask = evidence.pixels.copy()
     for ln in lines:  # long straight court lines (a circle's flat top may pass for a short one)
         long = np.linalg.norm(np.diff(ln.endpoints, axis=0)) >= ELLIPSE_ERASE_LENGTH * w
-        if ln.family >= 0 and long:
+        if long and ln.bend * MIN_LINE_RADIUS < 1.0:
             e = ln.endpoints.astype(int)
             cv2.line(free_mask.view(np.uint8), tuple(e[0]), tuple(e[1]), 0, 7)
     grown = cv2.dilate(free_mask.astype(np.uint8), np.ones((3, 3), np.uint8))
@@ -672,14 +771,20 @@ def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float
     starts = np.concatenate([[0], np.cumsum(counts)])
     arcs = []
     for i in np.flatnonzero(counts >= 40):  # label 0, the background, holds no free pixel
-        comp = pts[order[starts[i]:starts[i + 1]]]
-        if np.ptp(comp, axis=0).max() < 0.04 * w:
+        members = order[starts[i]:starts[i + 1]]
+        if np.ptp(pts[members], axis=0).max() < 0.04 * w:
             continue
-        arcs.append((int(counts[i]), comp))
+        arcs.append((int(counts[i]), members))
     arcs.sort(key=lambda a: -a[0])
     arcs = arcs[:max_candidates]
-    candidates = [c for _, c in arcs] + [np.vstack([a[1], b[1]])
-                                         for a, b in itertools.combinations(arcs, 2)]
+    rng = np.random.default_rng(0)
+    candidates = [pts[m] for _, m in arcs] + [np.vstack([pts[a[1]], pts[b[1]]])
+                                              for a, b in itertools.combinations(arcs, 2)]
+    # an arc's component also holds the outlines of players on it: its ellipse by consensus
+    for _, members in arcs:
+        inliers = _consensus_ellipse(pts[members], normals[members], tol_px, rng)
+        if inliers is not None:
+            candidates.append(inliers)
 
     def plausible_ellipse(params: tuple) -> bool:
         (cx, cy), (a2, b2), _ = params

@@ -29,6 +29,7 @@ from .detection import (
     detect_lines,
     frame_ridge,
     group_by_direction,
+    painted_lines,
     line_evidence,
 )
 from .errors import DegenerateConfigurationError
@@ -210,13 +211,14 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
     if evidence.pixels.sum() < 50:
         return done(FrameResult("no_court"))
     lines = detect_lines(evidence)
-    families = group_by_direction(lines)
+    families = group_by_direction(painted_lines(lines, image), image_diagonal=math.hypot(h, w))
     if keep_debug:
         debug["lines"] = lines
     ellipse = detect_ellipse(evidence, lines) if circle_chords(court, model) else None
     if keep_debug:
         debug["ellipse"] = ellipse
-    if not families[0] or not families[1]:
+    if not families[0] or (not families[1] and ellipse is None):
+        # one direction of lines alone fixes no court, unless with a circle
         return done(FrameResult("no_court" if len(lines) < 3 else "no_fit"))
     candidates = register_court(evidence, families, court, pp, model, ellipse=ellipse)
     if not candidates:

@@ -7,12 +7,16 @@ import math
 import cv2
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from fivepoint_sports.detection import (
+    bending,
     detect_ellipse,
     detect_lines,
     group_by_direction,
     line_evidence,
+    painted_lines,
     ridge_strength,
     surface_mask,
 )
@@ -129,6 +133,68 @@ def test_lines_split_into_two_vanishing_directions() -> None:
         assert min(errs) < 15.0  # px, at vanishing points 1000-2000 px away
 
 
+@given(radius=st.floats(300, 5000), span=st.floats(0.05, 0.4), angle=st.floats(0, 2 * np.pi),
+       straight=st.booleans())
+@settings(max_examples=60, deadline=None)
+def test_bending_is_one_over_the_radius(radius: float, span: float, angle: float,
+                                        straight: bool) -> None:
+    # pixels on an arc of a circle (or on its chord) around the line through its ends
+    t = np.linspace(-span / 2, span / 2, 200)
+    pts = np.column_stack([radius * np.sin(t), radius * (1 - np.cos(t))])
+    if straight:
+        pts[:, 1] = 0.0
+    c, s_ = math.cos(angle), math.sin(angle)
+    pts = pts @ np.array([[c, s_], [-s_, c]]) + [640.0, 360.0]
+    normal = np.array([-s_, c])
+    offset = float(np.mean(pts @ normal))
+    expected = 0.0 if straight else 1.0 / radius
+    assert bending(pts, normal, offset) == pytest.approx(expected, rel=0.02, abs=1e-7)
+
+
+def test_pieces_of_a_circle_join_no_family() -> None:
+    # a halfway line, the far touchline across it and a flat centre circle whose top and bottom
+    # pass for short lines: the lines make a family each, the circle's pieces none
+    img = _field(480, 960)
+    cv2.ellipse(img, (480, 300), (300, 54), 0.0, 0, 360, (235, 235, 235), 3, cv2.LINE_AA)
+    cv2.line(img, (484, 100), (496, 470), (235, 235, 235), 3, cv2.LINE_AA)
+    cv2.line(img, (0, 105), (959, 100), (235, 235, 235), 3, cv2.LINE_AA)
+    frame = np.clip(img, 0, 255).astype(np.uint8)
+    lines = painted_lines(detect_lines(line_evidence(frame)), frame)  # not the stands' edge
+    assert any(ln.bend > 1.0 for ln in lines)  # the circle's pieces are found as lines
+    a, b = group_by_direction(lines, image_diagonal=math.hypot(480, 960))
+    families = sorted([a, b], key=lambda f: abs(f[0].normal[0]) if f else 0)
+    assert [len(f) for f in families] == [1, 1]
+    touchline, halfway = families[0][0], families[1][0]
+    assert abs(touchline.normal[1]) > 0.99 and abs(halfway.normal[0]) > 0.99
+
+
+def test_lines_crossing_mid_way_are_no_family() -> None:
+    # two lines of different directions cross on both painted segments: their crossing is no
+    # vanishing point, each is a family of its own
+    img = _field()
+    cv2.line(img, (60, 300), (600, 330), (235, 235, 235), 3, cv2.LINE_AA)
+    cv2.line(img, (330, 120), (300, 470), (235, 235, 235), 3, cv2.LINE_AA)
+    frame = np.clip(img, 0, 255).astype(np.uint8)
+    lines = painted_lines(detect_lines(line_evidence(frame)), frame)  # not the stands' edge
+    assert len(lines) == 2
+    a, b = group_by_direction(lines, image_diagonal=800.0)
+    assert len(a) == 1 and len(b) == 1
+    a, b = group_by_direction(lines)  # without the image's size: any crossing will do
+    assert len(a) == 2 and not b
+
+
+def test_shadow_edges_are_not_painted_lines() -> None:
+    # the edge of a stand's shadow is straight and brighter than the shade, not than the sun
+    img = _field()
+    img[300:] *= 0.55  # shade in front
+    cv2.line(img, (40, 200), (620, 220), (235, 235, 235), 3, cv2.LINE_AA)  # a painted line
+    frame = np.clip(img, 0, 255).astype(np.uint8)
+    lines = detect_lines(line_evidence(frame))
+    assert any(abs(ln.offset - ln.normal @ [320, 300]) < 4 for ln in lines)  # the edge, found
+    painted = painted_lines(lines, frame)
+    assert len(painted) == 1 and abs(painted[0].normal @ [330, 210] - painted[0].offset) < 2
+
+
 def _ellipse_params(img: np.ndarray) -> tuple:
     """The ellipse the detector finds in a frame, as the pipeline calls it."""
     ev = line_evidence(np.clip(img, 0, 255).astype(np.uint8))
@@ -147,10 +213,7 @@ def test_ellipse_of_a_circle_is_found() -> None:
     assert sorted((a2 / 2, b2 / 2)) == pytest.approx([60, 180], abs=3.0)
 
 
-@pytest.mark.parametrize("seed", [0, 1, 2, 3, 4, 5, 6, 7, 9] + [
-    pytest.param(s, marks=pytest.mark.xfail(strict=True, reason="players on both tips: the "
-                                            "major axis comes out 340 px, not 300"))
-    for s in (8, 10)])
+@pytest.mark.parametrize("seed", range(20))
 def test_flat_centre_circle_among_straight_lines(seed: int) -> None:
     # a broadcast centre-circle view: a flat ellipse (axis ratio 0.18) cut by the halfway line,
     # the far touchline above it and bright lettering on the boards behind; the circle's flat
@@ -169,7 +232,7 @@ def test_flat_centre_circle_among_straight_lines(seed: int) -> None:
     for x in range(10, w - 30, 37):  # lettering on the boards, just above the touchline
         for y in (72, 82):
             cv2.line(img, (x, y), (x + 20, y), (240, 240, 240), 2, cv2.LINE_AA)
-    for t in rng.uniform(0, 2 * np.pi, 10):  # players standing on the circle
+    for t in rng.uniform(0, 2 * np.pi, 10):  # players on the circle join its arcs
         px, py = centre[0] + axes[0] * np.cos(t), centre[1] + axes[1] * np.sin(t)
         cv2.rectangle(img, (int(px - 8), int(py - 40)), (int(px + 8), int(py + 5)), (30, 30, 160),
                       -1)
