@@ -112,12 +112,43 @@ def best_ground_quadruple(x: np.ndarray) -> tuple[int, int, int, int]:
     return best
 
 
-def camera_from_homography(H: np.ndarray, principal_point: Any) -> Camera:
+def camera_from_homography(H: np.ndarray, principal_point: Any,
+                           image_size: tuple[int, int] | None = None) -> Camera:
     """Camera from a court-plane homography with a known principal point and square pixels.
 
     With b_i the columns of H in principal-point-centred pixels, r_i ~ (b_ix / f, b_iy / f, b_iz);
-    r1 . r2 = 0 and |r1| = |r2| are linear in w = 1 / f^2 and are solved in least squares.
+    r1 . r2 = 0 and |r1| = |r2| are linear in w = 1 / f^2 and are solved in least squares. A
+    measured homography is never exactly a camera's, and this algebraic fit can land far from
+    it in the image (a median 23 px over the frame for WC14's annotated homographies): with
+    ``image_size`` (w, h) the camera is then adjusted to map the ground seen at a grid over
+    the frame where H does (2.5 px).
     """
+    camera = _camera_from_homography(H, principal_point)
+    return camera if image_size is None else _closest_in_view(camera, H, image_size)
+
+
+def _closest_in_view(camera: Camera, H: np.ndarray, image_size: tuple[int, int]) -> Camera:
+    """``camera`` adjusted (Levenberg-Marquardt) to project the ground points that H maps to a
+    grid over the image onto that grid, at the grid points below both horizons."""
+    w, h = image_size
+    uv = np.stack(np.meshgrid(np.linspace(0, w, 9), np.linspace(0, h, 6)), -1).reshape(-1, 2)
+    X = to_homogeneous(uv) @ np.linalg.inv(H).T
+    below = np.isfinite(camera.backproject_to_ground(uv)[:, 0])
+    if below.sum() < 6:
+        return camera
+    side = np.sign(np.median(X[below, 2]))  # H's own side of its horizon, where the camera sees
+    keep = below & (X[:, 2] * side > 1e-12)
+    if keep.sum() < 6:
+        return camera
+    ground = np.column_stack([X[keep, :2] / X[keep, 2:], np.zeros(keep.sum())])
+    try:
+        return refine(camera, uv[keep], ground, max_iterations=20)
+    except (DegenerateConfigurationError, ValueError, np.linalg.LinAlgError):
+        return camera
+
+
+def _camera_from_homography(H: np.ndarray, principal_point: Any) -> Camera:
+    """The algebraic camera of :func:`camera_from_homography`."""
     H = np.asarray(H, dtype=float)
     pp = np.asarray(principal_point, dtype=float)
     scale = max(float(np.abs(pp).max()), 1.0)

@@ -739,6 +739,15 @@ def _consensus_ellipse(pts: np.ndarray, normals: np.ndarray, tol_px: float,
     return pts[best] if best.sum() >= 10 else None
 
 
+def ellipse_pixels(ellipse: ImageEllipse, evidence: LineEvidence, tol_px: float = 2.0
+                   ) -> np.ndarray:
+    """(N, 2) line pixels on the ellipse (:func:`_on_conic`)."""
+    ys, xs = np.nonzero(evidence.pixels)
+    pts = np.column_stack([xs, ys]).astype(np.float64)
+    on = _on_conic(ellipse.conic, pts, evidence.normal[ys, xs].astype(np.float64), tol_px)
+    return pts[on]
+
+
 def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float = 2.0,
                    max_candidates: int = 12) -> ImageEllipse | None:
     """The best-supported ellipse among the line pixels that no straight court line explains (a

@@ -28,7 +28,7 @@ import numpy as np
 from .calibration import camera_from_homography
 from .camera import Camera
 from .courts import Court, CourtLine
-from .detection import ImageEllipse, ImageLine, LineEvidence
+from .detection import ImageEllipse, ImageLine, LineEvidence, ellipse_pixels
 from .errors import DegenerateConfigurationError
 from .geometry import homographies_from_four
 from .refinement import refine_point_to_line
@@ -612,9 +612,10 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         surface_agreement(Hs, evidence, court))
     found: list[Registration] = []
     min_ridge = ridge_floor(evidence)
+    on_ellipse = None if ellipse is None else ellipse_pixels(ellipse, evidence)
     for H0 in _distinct(np.concatenate([Hs[np.argsort(-scores)[:top_k]], Hc]), court):
         try:
-            cam = camera_from_homography(H0, principal_point)
+            cam = camera_from_homography(H0, principal_point, (w, h))
         except DegenerateConfigurationError:
             continue
         cam, matches = refine_camera_to_lines(cam, evidence, model, min_ridge)
@@ -630,7 +631,8 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         H = cam.homography[None]
         final = float(score_hypotheses(H, evidence, model, gain=gain)[0]
                       * agreement_factor(surface_agreement(H, evidence, court))[0])
-        final -= UNEXPLAINED_PENALTY * unexplained_support(cam, court, families, evidence.shape)
+        final -= UNEXPLAINED_PENALTY * unexplained_support(cam, court, families, evidence.shape,
+                                                           on_ellipse)
         found.append(Registration(cam, final, matches, n_all, len(Hs)))
     return sorted(found, key=lambda r: -r.score)
 
@@ -655,10 +657,13 @@ def _distinct(Hs: np.ndarray, court: Court, px: float = DISTINCT_PX) -> np.ndarr
 
 def unexplained_support(camera: Camera, court: Court,
                         families: tuple[list[ImageLine], list[ImageLine]],
-                        shape: tuple[int, int]) -> float:
-    """Line pixels of the detected court-direction lines that the camera's court does not
-    explain (farther than 4 px from every projected court line): a camera that fits a look-alike
-    edge (a free zone's border, a board's foot) leaves the real line unexplained."""
+                        shape: tuple[int, int], ellipse_pixels: np.ndarray | None = None,
+                        ) -> float:
+    """Line pixels of the detected court-direction lines (and of the detected ellipse,
+    ``ellipse_pixels`` (N, 2)) that the camera's court does not explain (farther than 4 px
+    from every projected court line): a camera that fits a look-alike edge (a free zone's
+    border, a board's foot) leaves the real line unexplained, one that shows a corner of the
+    court only leaves the circle."""
     h, w = shape
     drawn = np.zeros((h, w), np.uint8)
     for poly in court.polylines(0.5):
@@ -669,8 +674,11 @@ def unexplained_support(camera: Camera, court: Court,
             if len(run) >= 2:
                 cv2.polylines(drawn, [np.round(run).astype(np.int32)], False, 1, 9)
     total = 0.0
-    for line in families[0] + families[1]:
-        px = np.round(line.pixels).astype(int)
+    sets = [line.pixels for line in families[0] + families[1]]
+    if ellipse_pixels is not None:
+        sets.append(ellipse_pixels)
+    for pixels in sets:
+        px = np.round(pixels).astype(int)
         inside = (px[:, 0] >= 0) & (px[:, 0] < w) & (px[:, 1] >= 0) & (px[:, 1] < h)
         px = px[inside]
         total += float(np.sum(drawn[px[:, 1], px[:, 0]] == 0))

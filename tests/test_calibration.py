@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import rotation_error_deg
+from conftest import broadcast_scene, rotation_error_deg
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from fivepoint_sports import Camera, DegenerateConfigurationError
 from fivepoint_sports.calibration import (
@@ -111,3 +113,36 @@ def test_degenerate_raises_the_library_error() -> None:
     line = np.array([[0, 0, 0], [1, 0, 0], [2, 0, 0], [3, 0, 0.0]])
     with pytest.raises(DegenerateConfigurationError, match="collinear"):
         calibrate_points(CAM.project(line), line, CAM.principal_point)
+
+
+def _median_image_error(cam: Camera, H: np.ndarray) -> float:
+    """Median distance over a grid on the frame between where H and the camera map the ground
+    that H sees there."""
+    uv = np.stack(np.meshgrid(np.linspace(0, 1280, 9), np.linspace(0, 720, 6)), -1).reshape(-1, 2)
+    X = np.column_stack([uv, np.ones(len(uv))]) @ np.linalg.inv(H).T
+    ground = np.column_stack([X[:, :2] / X[:, 2:], np.zeros(len(X))])
+    err = np.linalg.norm(cam.project(ground) - uv, axis=1)
+    return float(np.median(err[np.isfinite(err)]))
+
+
+@given(scene=broadcast_scene(), seed=st.integers(0, 2**31))
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
+def test_camera_from_homography_in_view(scene, seed: int) -> None:
+    cam, world, x, _ = scene
+    ground = world[:4, :2]
+    # exact data: exact either way
+    H = homography_dlt(ground, x[:4])
+    in_view = camera_from_homography(H, cam.principal_point, (1280, 720))
+    assert in_view.focal_px == pytest.approx(cam.focal_px, rel=1e-6)
+    # a measured homography is not quite a camera's: the frame's corners moved by ~2 px
+    rng = np.random.default_rng(seed)
+    corners = np.array([[0, 0], [1280, 0], [1280, 720], [0, 720]], float)
+    A = homography_dlt(corners, corners + rng.normal(0, 2.0, (4, 2)))
+    H_noisy = A @ H
+    try:
+        algebraic = camera_from_homography(H_noisy, cam.principal_point)
+    except DegenerateConfigurationError:
+        return
+    in_view = camera_from_homography(H_noisy, cam.principal_point, (1280, 720))
+    assert _median_image_error(in_view, H_noisy) <= _median_image_error(algebraic, H_noisy) + 1e-6
+    assert _median_image_error(in_view, H_noisy) < 2.0  # the algebraic fit: up to 8 px
