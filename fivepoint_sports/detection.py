@@ -714,15 +714,18 @@ def _on_conic(conic: np.ndarray, pts: np.ndarray, normals: np.ndarray, tol_px: f
 
 
 def _consensus_ellipse(pts: np.ndarray, normals: np.ndarray, tol_px: float,
-                       rng: np.random.Generator, trials: int = ELLIPSE_TRIALS) -> np.ndarray | None:
+                       rng: np.random.Generator, trials: int | None = None
+                       ) -> np.ndarray | None:
     """The points (M, 2) on the ellipse through 5 of them that most of them lie on and run
-    along (:func:`_on_conic`), RANSAC over ``trials`` samples; None without any ellipse."""
+    along (:func:`_on_conic`), RANSAC over ``trials`` samples (default :data:`ELLIPSE_TRIALS`);
+    None without any ellipse."""
     if len(pts) < 10:
         return None
+    trials = ELLIPSE_TRIALS if trials is None else trials
     centre = pts.mean(axis=0)
     scale = float(np.abs(pts - centre).max()) or 1.0
     q = (pts - centre) / scale
-    pick = np.array([rng.choice(len(q), 5, replace=False) for _ in range(trials)])
+    pick = rng.integers(0, len(q), (trials, 5))  # a repeated pixel only wastes its sample
     x, y = q[pick, 0], q[pick, 1]  # (T, 5)
     rows = np.stack([x * x, x * y, y * y, x, y, np.ones_like(x)], axis=-1)
     a, b, c, d, e, f = np.moveaxis(np.linalg.svd(rows)[2][:, -1], -1, 0)
@@ -734,8 +737,9 @@ def _consensus_ellipse(pts: np.ndarray, normals: np.ndarray, tol_px: float,
     T = np.array([[1 / scale, 0, -centre[0] / scale], [0, 1 / scale, -centre[1] / scale],
                   [0, 0, 1]])
     conic = T.T @ conic @ T  # to pixel coordinates
-    on = _on_conic(conic, pts, normals, tol_px)
-    best = on[int(np.argmax(on.sum(axis=1)))]
+    every = max(1, len(pts) // 256)  # the count on a sample of the arc, the inliers on all of it
+    count = _on_conic(conic, pts[::every], normals[::every], tol_px).sum(axis=1)
+    best = _on_conic(conic[int(np.argmax(count))], pts, normals, tol_px)
     return pts[best] if best.sum() >= 10 else None
 
 
@@ -749,7 +753,7 @@ def ellipse_pixels(ellipse: ImageEllipse, evidence: LineEvidence, tol_px: float 
 
 
 def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float = 2.0,
-                   max_candidates: int = 12) -> ImageEllipse | None:
+                   max_candidates: int = 8) -> ImageEllipse | None:
     """The best-supported ellipse among the line pixels that no straight court line explains (a
     court circle, e.g. the centre circle, seen in perspective).
 

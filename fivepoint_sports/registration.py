@@ -60,6 +60,8 @@ AGREEMENT_MARGIN = 0.6
 AGREEMENT_KEEP = 2000
 #: hypotheses kept from the coarse scoring for the full one
 COARSE_KEEP = 64
+#: hypotheses beyond this many are first scored on every 24th model sample, and the best kept
+SPARSE_KEEP = 4000
 #: circles and arcs smaller than this (m) give no hypotheses (corner arcs, spots)
 CIRCLE_MIN_RADIUS = 3.0
 #: hypotheses from a circle refined besides the best ``top_k`` of all (WC14: ~60 -> 62-64 of
@@ -600,7 +602,10 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     if len(Hc):
         Hc = Hc[np.argsort(-score_hypotheses(Hc, evidence, model, gain=gain) * agreement_factor(
             surface_agreement(Hc, evidence, court)))[:CIRCLE_REFINE]]
-    # coarse samples for all, the full ones for the best
+    # coarse samples for all (sparser ones first when there are many), the full ones for the best
+    if len(Hs) > SPARSE_KEEP:
+        sparse = score_hypotheses(Hs, evidence, _coarse(model, 24), gain=gain)
+        Hs = Hs[np.argsort(-sparse)[:SPARSE_KEEP]]
     coarse = _coarse(model)
     scores = score_hypotheses(Hs, evidence, coarse, gain=gain)
     if len(Hs) > AGREEMENT_KEEP:  # the agreement only for the best of the coarse scores
