@@ -641,6 +641,27 @@ def wc14_rows(name: str, outs: list[FrameOutcome], with_time: bool) -> list[Row]
     return rows
 
 
+def wc14_ceiling_row(name: str, truths: list[Truth]) -> Row:
+    """IoU of each GT homography's own closest camera of our model (principal point at the
+    image centre, square pixels) against the GT: what any camera can reach on this GT, as the
+    annotated homographies are not exactly cameras'."""
+    length, width = WC14_TEMPLATE_M
+    part, whole = [], []
+    for truth in truths:
+        pp = np.array(truth.image_size, float) / 2.0
+        try:
+            H = camera_from_homography(truth.H, pp, truth.image_size).homography
+        except Exception:  # noqa: BLE001 - a GT without a camera counts as 0
+            part.append(0.0)
+            whole.append(0.0)
+            continue
+        part.append(iou_part(truth.H, H, truth.image_size, length, width))
+        whole.append(iou_whole(truth.H, H, truth.image_size, length, width))
+    p, w = summarise(part), summarise(whole)
+    return Row(name, "ceiling: GT's closest camera, IoU_part / IoU_whole mean (%)",
+               f"{_pct(p.mean)} / {_pct(w.mean)} (n={p.n})")
+
+
 def vnl_rows(outs: list[FrameOutcome]) -> list[Row]:
     name = "VNL volleyball"
     rows = [completeness_row(name, outs, TARGETS["vnl_complete"])]
@@ -761,6 +782,8 @@ def main(argv: list[str] | None = None) -> int:
                 outs = run_wc14(calib, args.limit, csv_out)
                 timings["wc14"] = time.perf_counter() - t0
                 rows += wc14_rows(f"WC14 ({len(outs)} frames)", outs, True)
+                rows.append(wc14_ceiling_row(f"WC14 ({len(outs)} frames)",
+                                             [t for _, t in wc14_frames(args.limit)]))
                 goal = [o for o in outs if o.goal_in_view]
                 rest = [o for o in outs if not o.goal_in_view]
                 rows += wc14_rows(f"WC14, goal in view ({len(goal)})", goal, False)
@@ -821,7 +844,10 @@ def main(argv: list[str] | None = None) -> int:
     print("- IoU on the WC14 template (115 x 74 yd); IoU_part: the pitch area in view, GT vs "
           "prediction; IoU_whole: the pitch warped by H_gt^-1 H_pred vs the pitch, on a grid "
           "with a one-pitch margin (fivepoint_sports/evaluation.py); targets are checked on "
-          "the mean with failures as 0")
+          "the mean with failures as 0; the ceiling row scores each GT homography's closest "
+          "pinhole camera (principal point at the centre, square pixels, fitted to it over the "
+          "frame) against the GT itself: the annotations are not exactly cameras, so no camera "
+          "reaches 100")
     spent = ", ".join(f"{k} {v:.1f} s" for k, v in timings.items())
     print(f"- total {elapsed:.1f} s ({spent}); Python {platform.python_version()}, "
           f"numpy {np.__version__}, OpenCV {cv2.__version__}, {platform.machine()}")
