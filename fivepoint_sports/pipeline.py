@@ -29,8 +29,8 @@ from .detection import (
     detect_lines,
     frame_ridge,
     group_by_direction,
-    painted_lines,
     line_evidence,
+    painted_lines,
 )
 from .errors import DegenerateConfigurationError
 from .posts import fit_features, measure_reference_points, smoothed_gray
