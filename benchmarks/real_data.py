@@ -75,6 +75,7 @@ import numpy as np
 from fivepoint_sports.calibration import camera_from_homography
 from fivepoint_sports.camera import Camera
 from fivepoint_sports.courts import Court, load_court
+from fivepoint_sports.errors import DegenerateConfigurationError
 from fivepoint_sports.evaluation import (
     WC14_TEMPLATE_M,
     back_project_pixels,
@@ -359,6 +360,13 @@ def wc14_goal_in_view(H: np.ndarray, cam: Camera, size: tuple[int, int]) -> bool
 
 def wc14_frames(limit: int | None) -> Iterator[tuple[np.ndarray | None, Truth]]:
     root = DATA / "wc14"
+    for truth in wc14_truths(limit):
+        yield cv2.imread(str(root / "images" / truth.frame), cv2.IMREAD_COLOR), truth
+
+
+def wc14_truths(limit: int | None) -> Iterator[Truth]:
+    """The WC14 ground truths, frame by frame (without reading the frames)."""
+    root = DATA / "wc14"
     ann = json.loads((root / "annotations.json").read_text())
     size = tuple(ann.get("image_size", (1280, 720)))
     names = sorted(ann["frames"], key=_natural_key)[:limit]
@@ -370,7 +378,7 @@ def wc14_frames(limit: int | None) -> Iterator[tuple[np.ndarray | None, Truth]]:
         truth = Truth("wc14", name, size, H=H, camera=cam,
                       camera_checked=d["fit_rms_px"] < WC14_FIT_RMS_MAX,
                       goal_in_view=wc14_goal_in_view(H, cam, size))
-        yield cv2.imread(str(root / "images" / name), cv2.IMREAD_COLOR), truth
+        yield truth
 
 
 def run_wc14(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome], None]
@@ -651,7 +659,7 @@ def wc14_ceiling_row(name: str, truths: list[Truth]) -> Row:
         pp = np.array(truth.image_size, float) / 2.0
         try:
             H = camera_from_homography(truth.H, pp, truth.image_size).homography
-        except Exception:  # noqa: BLE001 - a GT without a camera counts as 0
+        except DegenerateConfigurationError:  # a GT without a camera counts as 0
             part.append(0.0)
             whole.append(0.0)
             continue
@@ -783,7 +791,7 @@ def main(argv: list[str] | None = None) -> int:
                 timings["wc14"] = time.perf_counter() - t0
                 rows += wc14_rows(f"WC14 ({len(outs)} frames)", outs, True)
                 rows.append(wc14_ceiling_row(f"WC14 ({len(outs)} frames)",
-                                             [t for _, t in wc14_frames(args.limit)]))
+                                             list(wc14_truths(args.limit))))
                 goal = [o for o in outs if o.goal_in_view]
                 rest = [o for o in outs if not o.goal_in_view]
                 rows += wc14_rows(f"WC14, goal in view ({len(goal)})", goal, False)

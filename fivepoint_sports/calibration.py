@@ -132,7 +132,8 @@ def _closest_in_view(camera: Camera, H: np.ndarray, image_size: tuple[int, int])
     grid over the image onto that grid, at the grid points below both horizons."""
     w, h = image_size
     uv = np.stack(np.meshgrid(np.linspace(0, w, 9), np.linspace(0, h, 6)), -1).reshape(-1, 2)
-    X = to_homogeneous(uv) @ np.linalg.inv(H).T
+    X = to_homogeneous(uv) @ np.linalg.inv(H / np.linalg.norm(H)).T
+    X /= np.abs(X).max()
     below = np.isfinite(camera.backproject_to_ground(uv)[:, 0])
     if below.sum() < 6:
         return camera
@@ -142,7 +143,8 @@ def _closest_in_view(camera: Camera, H: np.ndarray, image_size: tuple[int, int])
         return camera
     ground = np.column_stack([X[keep, :2] / X[keep, 2:], np.zeros(keep.sum())])
     try:
-        return refine(camera, uv[keep], ground, max_iterations=20)
+        # the grid is no measurement: no residual or covariance to report
+        return refine(camera, uv[keep], ground, max_iterations=20).with_stats(None, None)
     except (DegenerateConfigurationError, ValueError, np.linalg.LinAlgError):
         return camera
 

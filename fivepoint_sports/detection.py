@@ -126,6 +126,11 @@ class ImageLine:
         return np.array([-self.normal[1], self.normal[0]])
 
     @property
+    def straight(self) -> bool:
+        """Not a piece of a circle (:data:`MIN_LINE_RADIUS`)."""
+        return self.bend * MIN_LINE_RADIUS < 1.0
+
+    @property
     def length(self) -> float:
         return float(np.linalg.norm(self.endpoints[1] - self.endpoints[0]))
 
@@ -540,12 +545,13 @@ def detect_lines(evidence: LineEvidence, max_lines: int = 24,
 
 def painted_lines(lines: list[ImageLine], image: np.ndarray,
                   contrast: float | None = None) -> list[ImageLine]:
-    """The lines brighter than the surface on both sides (median over their pixels of the grey
-    level above the pixels 4 px away, at least ``contrast``, default
-    :data:`LINE_SIDE_CONTRAST`): a painted line is, the bright side of a shadow's edge or a
-    board's edge is not. On WC14, 99 % of court lines pass, shadow edges sit near 0. A grey
-    frame keeps all its lines: a white line on a light court is 1-4 grey levels above it
-    (VNL), as little as the shade's edge."""
+    """The lines brighter than the surface on both sides (on each side, the median over the
+    line's pixels of the grey level above the pixels 3, 6 or 9 px away, whichever is highest,
+    at least ``contrast``, default :data:`LINE_SIDE_CONTRAST`): a painted line is, the bright
+    side of a shadow's or a board's edge is not. On WC14, all 320 court lines pass and 176 of
+    396 other lines (shadow edges among them) fail. 3 px keeps a far touchline just in front of
+    the boards, 9 px a 12 px wide line of a close view. A grey frame keeps all its lines: a white
+    line on a light court is 1-4 grey levels above it (VNL), as little as the shade's edge."""
     if image.ndim == 2 or _is_grey(image):
         return list(lines)
     contrast = LINE_SIDE_CONTRAST if contrast is None else contrast
@@ -554,11 +560,16 @@ def painted_lines(lines: list[ImageLine], image: np.ndarray,
     kept = []
     for ln in lines:
         p = ln.pixels
+        if not len(p):
+            continue
         centre = gray[p[:, 1].astype(int), p[:, 0].astype(int)]
         sides = []
         for sign in (1.0, -1.0):
-            q = np.clip(np.rint(p + sign * 4.0 * ln.normal).astype(int), 0, [w - 1, h - 1])
-            sides.append(float(np.median(centre - gray[q[:, 1], q[:, 0]])))
+            above = []
+            for reach in (3.0, 6.0, 9.0):
+                q = np.clip(np.rint(p + sign * reach * ln.normal).astype(int), 0, [w - 1, h - 1])
+                above.append(float(np.median(centre - gray[q[:, 1], q[:, 0]])))
+            sides.append(max(above))
         if min(sides) >= contrast:
             kept.append(ln)
     return kept
@@ -633,7 +644,7 @@ def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
     :data:`VP_MIN_GAP` diagonals or more beyond its lines' ends."""
     tol = math.radians(max_angle_deg)
     gap = VP_MIN_GAP * image_diagonal if image_diagonal else 0.0
-    remaining = [ln for ln in lines if ln.bend * MIN_LINE_RADIUS < 1.0]
+    remaining = [ln for ln in lines if ln.straight]
     families: list[list[ImageLine]] = []
     for _ in range(2):
         if not remaining:
@@ -754,20 +765,23 @@ def ellipse_pixels(ellipse: ImageEllipse, evidence: LineEvidence, tol_px: float 
 
 def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float = 2.0,
                    max_candidates: int = 8) -> ImageEllipse | None:
-    """The best-supported ellipse among the line pixels that no straight court line explains (a
+    """The best-supported ellipse among the line pixels that no long straight line explains (a
     court circle, e.g. the centre circle, seen in perspective).
 
     Curved line pixels form long connected arcs (broken by players and by the straight lines
-    they cross): an ellipse is fitted to each long arc and to each pair of them; the best of
+    they cross): an ellipse is fitted to each of the ``max_candidates`` longest arcs, to each
+    pair of them, and to the pixels of each arc on its best ellipse through 5 of them
+    (:func:`_consensus_ellipse`: the outlines of players standing on the circle join its
+    arc); the best of
     those by a first count are refitted to the pixels on them (:func:`_on_conic`: near it and
     along it), from a wide tolerance down to ``tol_px``, and the one with most such pixels
     wins, if it is the ellipse of a circle a broadcast camera sees (:data:`ELLIPSE_MIN_RATIO`)
     and its pixels run round it (:data:`ELLIPSE_MIN_COVERAGE`)."""
     h, w = evidence.shape
     free_mask = evidence.pixels.copy()
-    for ln in lines:  # long straight court lines (a circle's flat top may pass for a short one)
+    for ln in lines:  # long straight lines (not the circle's own pieces)
         long = np.linalg.norm(np.diff(ln.endpoints, axis=0)) >= ELLIPSE_ERASE_LENGTH * w
-        if long and ln.bend * MIN_LINE_RADIUS < 1.0:
+        if long and ln.straight:
             e = ln.endpoints.astype(int)
             cv2.line(free_mask.view(np.uint8), tuple(e[0]), tuple(e[1]), 0, 7)
     grown = cv2.dilate(free_mask.astype(np.uint8), np.ones((3, 3), np.uint8))

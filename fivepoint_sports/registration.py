@@ -348,10 +348,10 @@ def plausible(Hs: np.ndarray, principal_point: np.ndarray, image_size: tuple[int
               court: Court, consistency: float = 0.5) -> np.ndarray:
     """Mask of homographies a broadcast camera can produce (see the module docstring).
 
-    Vectorised version of :func:`fivepoint_sports.calibration.camera_from_homography`'s
-    focal equations: both (r1 . r2 = 0 and |r1| = |r2|) must agree on 1/f^2 within
-    ``consistency`` (relative), the focal be in :data:`FOCAL_RANGE` and the camera above the
-    ground within the height and distance ranges.
+    Vectorised version of the algebraic focal equations of
+    :func:`fivepoint_sports.calibration.camera_from_homography`: both (r1 . r2 = 0 and
+    |r1| = |r2|) must agree on 1/f^2 within ``consistency`` (relative), the focal be in
+    :data:`FOCAL_RANGE` and the camera above the ground within the height and distance ranges.
     """
     w, h = image_size
     scale = float(max(principal_point.max(), 1.0))
@@ -662,10 +662,10 @@ def _distinct(Hs: np.ndarray, court: Court, px: float = DISTINCT_PX) -> np.ndarr
 
 def unexplained_support(camera: Camera, court: Court,
                         families: tuple[list[ImageLine], list[ImageLine]],
-                        shape: tuple[int, int], ellipse_pixels: np.ndarray | None = None,
+                        shape: tuple[int, int], circle_px: np.ndarray | None = None,
                         ) -> float:
     """Line pixels of the detected court-direction lines (and of the detected ellipse,
-    ``ellipse_pixels`` (N, 2)) that the camera's court does not explain (farther than 4 px
+    ``circle_px`` (N, 2)) that the camera's court does not explain (farther than 4 px
     from every projected court line): a camera that fits a look-alike edge (a free zone's
     border, a board's foot) leaves the real line unexplained, one that shows a corner of the
     court only leaves the circle."""
@@ -680,8 +680,8 @@ def unexplained_support(camera: Camera, court: Court,
                 cv2.polylines(drawn, [np.round(run).astype(np.int32)], False, 1, 9)
     total = 0.0
     sets = [line.pixels for line in families[0] + families[1]]
-    if ellipse_pixels is not None:
-        sets.append(ellipse_pixels)
+    if circle_px is not None:
+        sets.append(circle_px)
     for pixels in sets:
         px = np.round(pixels).astype(int)
         inside = (px[:, 0] >= 0) & (px[:, 0] < w) & (px[:, 1] >= 0) & (px[:, 1] < h)

@@ -115,19 +115,21 @@ def test_degenerate_raises_the_library_error() -> None:
         calibrate_points(CAM.project(line), line, CAM.principal_point)
 
 
-def _median_image_error(cam: Camera, H: np.ndarray) -> float:
-    """Median distance over a grid on the frame between where H and the camera map the ground
-    that H sees there."""
+def _grid_rms(cam: Camera, H: np.ndarray, algebraic: Camera) -> float:
+    """RMS distance over a grid on the frame between where H and the camera map the ground that
+    H sees there, at the grid points the algebraic camera sees the ground (what the in-view
+    fit adjusts the camera on)."""
     uv = np.stack(np.meshgrid(np.linspace(0, 1280, 9), np.linspace(0, 720, 6)), -1).reshape(-1, 2)
     X = np.column_stack([uv, np.ones(len(uv))]) @ np.linalg.inv(H).T
-    ground = np.column_stack([X[:, :2] / X[:, 2:], np.zeros(len(X))])
-    err = np.linalg.norm(cam.project(ground) - uv, axis=1)
-    return float(np.median(err[np.isfinite(err)]))
+    below = np.isfinite(algebraic.backproject_to_ground(uv)[:, 0])
+    keep = below & (X[:, 2] * np.sign(np.median(X[below, 2])) > 0)
+    ground = np.column_stack([X[keep, :2] / X[keep, 2:], np.zeros(keep.sum())])
+    return float(np.sqrt(np.mean(np.sum((cam.project(ground) - uv[keep]) ** 2, axis=1))))
 
 
 @given(scene=broadcast_scene(), seed=st.integers(0, 2**31))
 @settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.filter_too_much])
-def test_camera_from_homography_in_view(scene, seed: int) -> None:
+def test_camera_from_homography_in_view(scene: tuple, seed: int) -> None:
     cam, world, x, _ = scene
     ground = world[:4, :2]
     # exact data: exact either way
@@ -144,5 +146,7 @@ def test_camera_from_homography_in_view(scene, seed: int) -> None:
     except DegenerateConfigurationError:
         return
     in_view = camera_from_homography(H_noisy, cam.principal_point, (1280, 720))
-    assert _median_image_error(in_view, H_noisy) <= _median_image_error(algebraic, H_noisy) + 1e-6
-    assert _median_image_error(in_view, H_noisy) < 2.0  # the algebraic fit: up to 8 px
+    before = _grid_rms(algebraic, H_noisy, algebraic)
+    after = _grid_rms(in_view, H_noisy, algebraic)
+    assert after <= before + 1e-9
+    assert after < 4.0  # over 300 random scenes: at most 2.4 px; the algebraic camera up to 23

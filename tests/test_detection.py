@@ -114,7 +114,8 @@ def test_surface_mask_of_the_next_colours() -> None:
     assert not surface_mask(img, rank=3).any()  # there is no fourth colour
 
 
-def test_lines_split_into_two_vanishing_directions() -> None:
+@pytest.mark.parametrize("diagonal", [None, 800.0])
+def test_lines_split_into_two_vanishing_directions(diagonal: float | None) -> None:
     img = _field()
     vp1, vp2 = np.array([2000.0, 40.0]), np.array([-900.0, 60.0])
     for t in np.linspace(0.2, 0.8, 4):
@@ -124,7 +125,7 @@ def test_lines_split_into_two_vanishing_directions() -> None:
             cv2.line(img, tuple(start.astype(int)), tuple(end.astype(int)), (235, 235, 235), 3,
                      cv2.LINE_AA)
     lines = detect_lines(line_evidence(np.clip(img, 0, 255).astype(np.uint8)))
-    a, b = group_by_direction(lines)
+    a, b = group_by_direction(lines, image_diagonal=diagonal)
     assert len(a) >= 3 and len(b) >= 3
     for family in (a, b):
         # every line of a family points at the same vanishing point
@@ -181,6 +182,26 @@ def test_lines_crossing_mid_way_are_no_family() -> None:
     assert len(a) == 1 and len(b) == 1
     a, b = group_by_direction(lines)  # without the image's size: any crossing will do
     assert len(a) == 2 and not b
+
+
+def test_parallel_lines_are_one_family() -> None:
+    # lines parallel in the image too (their vanishing point at infinity, a long lens)
+    img = _field()
+    for y in (200, 280, 360, 440):
+        cv2.line(img, (40, y), (600, y + 40), (235, 235, 235), 3, cv2.LINE_AA)
+    frame = np.clip(img, 0, 255).astype(np.uint8)
+    lines = painted_lines(detect_lines(line_evidence(frame)), frame)
+    a, b = group_by_direction(lines, image_diagonal=800.0)
+    assert len(a) == 4 and not b
+
+
+@pytest.mark.parametrize("width", [2, 4, 6, 8, 10, 12])
+def test_painted_lines_of_any_width_are_kept(width: int) -> None:
+    img = _field()
+    cv2.line(img, (40, 300), (600, 340), (235, 235, 235), width, cv2.LINE_AA)
+    frame = np.clip(img, 0, 255).astype(np.uint8)
+    lines = [ln for ln in detect_lines(line_evidence(frame)) if ln.midpoint[1] > 200]
+    assert lines and painted_lines(lines, frame) == lines
 
 
 def test_shadow_edges_are_not_painted_lines() -> None:
