@@ -565,7 +565,8 @@ def refine_camera_to_lines(camera: Camera, evidence: LineEvidence, model: ModelL
 
 @dataclass
 class Registration:
-    """The court found in a frame: the camera, its score and the matched line samples."""
+    """The court found in a frame: the camera, its score and the matched line samples, and how
+    many hypotheses the search made and found plausible."""
 
     camera: Camera
     score: float
@@ -592,7 +593,8 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         return []
     ok = plausible(Hs, principal_point, (w, h), court)
     Hs, circular = Hs[ok], np.arange(n_all)[ok] >= from_lines
-    if not len(Hs):
+    n_plausible = len(Hs)
+    if not n_plausible:
         return []
     gain = line_gain(evidence)
     # a circle's hypotheses are only as good as its ellipse's fit (a short arc's puts the far
@@ -638,7 +640,7 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
                       * agreement_factor(surface_agreement(H, evidence, court))[0])
         final -= UNEXPLAINED_PENALTY * unexplained_support(cam, court, families, evidence.shape,
                                                            on_ellipse)
-        found.append(Registration(cam, final, matches, n_all, len(Hs)))
+        found.append(Registration(cam, final, matches, n_all, n_plausible))
     return sorted(found, key=lambda r: -r.score)
 
 
