@@ -53,8 +53,10 @@ from .registration import (
 #: and the court's green (whose mask misses the court's shadowed half) come; the 4th colour,
 #: the court's surround, gave every right fit (matched 0.86-0.90; wrong fits 0.35-0.65)
 SURFACE_CANDIDATES = 4
-#: a fit is trusted when at least this share of the model samples in view found a line pixel,
-MIN_MATCHED_FRACTION = 0.35
+#: a fit is trusted when at least this share of the model samples in view found a line pixel
+#: (WC14: right fits 0.54-0.99, the two wrong ones 0.38 and 0.42; VNL: right fits 0.62 or more,
+#: wrong ones 0.47-0.73; renders: right 0.86-0.97),
+MIN_MATCHED_FRACTION = 0.5
 #: and at least this many did
 MIN_MATCHED = 40
 #: a keypoint is confirmed by matched samples of two of its lines within this radius (px)
