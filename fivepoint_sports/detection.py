@@ -32,14 +32,21 @@ SURFACE_MARGIN = 0.015
 #: quarter of the frame's size) is below this: a floor or a pitch is smooth there, a crowd is
 #: not (VNL completeness 94 -> 99 %, point error p90 266 -> 4 px; WC14 58 -> 59 of 70)
 SMOOTH_STD = 6.0
-#: smooth pixels of the surface's hue (within this angle) and 0.4-2.5 times its chroma belong
-#: to it too: the surface in shade or in sun (a rendered tennis court half in shade: seeds 2-5,
+#: smooth pixels of the surface's hue (within this angle of it, turned as
+#: :data:`SHADE_HUE_SHIFT_DEG` says) and 0.4-2.5 times its chroma belong to it too: the surface
+#: in shade or in sun (a rendered tennis court half in shade: seeds 2-5,
 #: 5 -> 40 of 40 main-camera frames right; WC14 64 -> 66 of 70 calibrated, IoU_part > 0.8
 #: 55 -> 53, mean 78.8 -> 76.1 %; 0.6-1.7 keeps WC14 but only 12 of the 40 tennis frames);
 #: only for a surface of at least this chroma (a grey one has no hue)
-SHADE_HUE_DEG = 8.0
+SHADE_HUE_DEG = 12.0
 SHADE_MIN_RATIO = 0.4
 SHADE_MIN_CHROMA = 15.0
+#: shade is lit by the blue sky, sun by the yellow sun: a surface's hue turns towards blue by
+#: this many degrees per unit of -ln(chroma ratio) (WC14 pitch pixels: 13.6, fitted; of the
+#: smooth pixels inside the GT pitch, hue 8: 95.9 %, 12: 97.6 %, 12 about the shifted hue:
+#: 99.4 % belong; of those 6 m or more outside it 9.1, 10.1, 8.5 %; frame 155's penalty area
+#: in shade joins the surface)
+SHADE_HUE_SHIFT_DEG = 15.0
 #: a further peak of the surface-colour histogram (``surface_mask(rank=...)``) must reach this
 #: share of the highest
 SURFACE_PEAK_SHARE = 0.1
@@ -106,7 +113,8 @@ class LineEvidence:
 class ImageLine:
     """A straight image line ``n . x = c`` (unit normal n) fitted to line pixels, with the extent
     of its support: endpoints (2, 2) and the number of pixels; ``bend``: the image diagonal
-    over the radius of curvature of its pixels (see :func:`bending`), about 0 if straight."""
+    over the radius of curvature of its pixels (see :func:`bending`), about 0 if straight;
+    ``sagitta``: how far (px) that curve leaves the chord between the ends, at its middle."""
 
     normal: np.ndarray
     offset: float
@@ -115,6 +123,7 @@ class ImageLine:
     family: int = -1
     pixels: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)), repr=False)
     bend: float = 0.0
+    sagitta: float = 0.0
 
     @property
     def homogeneous(self) -> np.ndarray:
@@ -127,8 +136,8 @@ class ImageLine:
 
     @property
     def straight(self) -> bool:
-        """Not a piece of a circle (:data:`MIN_LINE_RADIUS`)."""
-        return self.bend * MIN_LINE_RADIUS < 1.0
+        """Not a piece of a circle (:data:`MIN_LINE_RADIUS`, :data:`MIN_SAGITTA_PX`)."""
+        return self.bend * MIN_LINE_RADIUS < 1.0 or self.sagitta < MIN_SAGITTA_PX
 
     @property
     def length(self) -> float:
@@ -193,10 +202,12 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
             a = lab[..., 1].astype(np.float32) - 128.0
             b = lab[..., 2].astype(np.float32) - 128.0
             along = (a * pa + b * pb) / peak_chroma  # chroma along the surface's hue
-            across = np.abs(a * pb - b * pa) / peak_chroma
-            close |= ((along >= SHADE_MIN_RATIO * peak_chroma)
-                      & (along <= peak_chroma / SHADE_MIN_RATIO)
-                      & (across <= math.tan(math.radians(SHADE_HUE_DEG)) * along) & smooth)
+            # across it, towards the side of blue (-b) from the surface's hue
+            to_blue = (b * pa - a * pb) / peak_chroma * (1.0 if pa <= 0 else -1.0)
+            ratio = np.maximum(along, 1e-3) / peak_chroma
+            turn = np.degrees(np.arctan2(to_blue, along)) + SHADE_HUE_SHIFT_DEG * np.log(ratio)
+            close |= ((ratio >= SHADE_MIN_RATIO) & (ratio <= 1.0 / SHADE_MIN_RATIO)
+                      & (np.abs(turn) <= SHADE_HUE_DEG) & smooth)
     small = close.astype(np.uint8)
     small = cv2.morphologyEx(small, cv2.MORPH_CLOSE,
                              cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (7, 7)))
@@ -423,8 +434,17 @@ SUPPORT_PX = 2.0
 #: circle or arc, not straight court lines: on WC14, 201 of 218 such pieces and 7 of 327 straight
 #: lines (lens distortion) bend more
 MIN_LINE_RADIUS = 2.2
+#: ... unless the curve leaves its chord by less than this (px), within the pixels' noise: on
+#: WC14 a short goal line at the frame's edge (frame 155) bends on 1.8 diagonals by 0.4 px; of
+#: the 224 circle pieces, none bends by less than 1 px, of the straight lines that bend, 4 of 23
+MIN_SAGITTA_PX = 1.0
 #: a family's vanishing point lies at least this many image diagonals beyond its lines' ends
 VP_MIN_GAP = 0.05
+#: a family of one line is a line pointing at least this far (deg) from the other family's
+#: vanishing point, when one is: WC14's court lines point 14.8 deg or more from the other
+#: direction's point (a touchline that missed its own family's point by 2 deg, beside a shadow's
+#: edge that took its place, made the second family instead of the halfway line: frame 186)
+FAMILY_SEPARATION_DEG = 5.0
 #: a painted line is this many grey levels brighter than the surface on each side (median)
 LINE_SIDE_CONTRAST = 4.0
 
@@ -530,8 +550,9 @@ def detect_lines(evidence: LineEvidence, max_lines: int = 24,
         if hi - lo < min_len or len(pts) < min_density * (hi - lo):
             continue
         ends = np.array([n * c + along * lo, n * c + along * hi])
-        lines.append(ImageLine(n, c, ends, int(len(pts)), pixels=pts,
-                               bend=bending(pts, n, c) * diag))
+        curvature = bending(pts, n, c)
+        lines.append(ImageLine(n, c, ends, int(len(pts)), pixels=pts, bend=curvature * diag,
+                               sagitta=curvature * (hi - lo) ** 2 / 8.0))
     lines.sort(key=lambda ln: -ln.support)
     unique: list[ImageLine] = []
     for ln in lines:
@@ -651,7 +672,12 @@ def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
             break
         best = _best_vanishing_family(remaining, tol, gap)
         if best is None:  # no two lines meet: a family of one (the halfway line of a centre view)
-            family = [max(remaining, key=lambda ln: ln.support)]
+            pool = remaining
+            if families and len(families[0]) >= 2:  # of the other direction, if there is one
+                away = _angle_to_vp(remaining, vanishing_point(families[0]))
+                pool = [ln for ln, a in zip(remaining, away)
+                        if a > math.radians(FAMILY_SEPARATION_DEG)] or remaining
+            family = [max(pool, key=lambda ln: ln.support)]
         else:
             family = [ln for ln, k in zip(remaining, best) if k]
         if len(family) >= 2:

@@ -11,6 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fivepoint_sports.detection import (
+    ImageLine,
     bending,
     detect_ellipse,
     detect_lines,
@@ -112,6 +113,67 @@ def test_surface_mask_of_the_next_colours() -> None:
     court = [m[155:275, 105:535].mean() for m in masks]
     assert max(court) > 0.98 and all(m[360:].mean() < 0.05 for m in masks)
     assert not surface_mask(img, rank=3).any()  # there is no fourth colour
+
+
+def _lab_frame(sun_ab: tuple[float, float], shade_ab: tuple[float, float], h: int = 480,
+               w: int = 640) -> np.ndarray:
+    """A BGR frame from Lab colours: stands above, the surface in sun, a band of shade below."""
+    lab = np.zeros((h, w, 3), np.float32)
+    lab[: h // 5] = (40.0, 0.0, 0.0)
+    lab[h // 5:] = (60.0, *sun_ab)
+    lab[3 * h // 4:] = (32.0, *shade_ab)
+    lab += np.random.default_rng(0).normal(0, 0.4, lab.shape)
+    lab8 = np.clip(lab * [255 / 100, 1, 1] + [0, 128, 128], 0, 255).astype(np.uint8)
+    return cv2.cvtColor(lab8, cv2.COLOR_LAB2BGR)
+
+
+@pytest.mark.parametrize("turn_deg, in_mask", [(0.0, True), (10.0, True), (-10.0, False)])
+def test_shade_turns_towards_blue(turn_deg: float, in_mask: bool) -> None:
+    # grass (hue 120 deg in Lab) in shade at 0.55 of its chroma: lit by the sky, its hue turns
+    # towards blue (WC14: 9 deg at this ratio), never towards yellow
+    hue = math.radians(120.0 + turn_deg)
+    sun = (44.0 * math.cos(math.radians(120.0)), 44.0 * math.sin(math.radians(120.0)))
+    shade = (24.2 * math.cos(hue), 24.2 * math.sin(hue))
+    mask = surface_mask(_lab_frame(sun, shade))
+    assert mask[130:340].mean() > 0.98
+    assert (mask[400:].mean() > 0.98) == in_mask
+    assert mask[400:].mean() > 0.98 or mask[400:].mean() < 0.05
+
+
+def _line(p: tuple[float, float], q: tuple[float, float], support: int) -> ImageLine:
+    p_, q_ = np.asarray(p, float), np.asarray(q, float)
+    d = (q_ - p_) / np.linalg.norm(q_ - p_)
+    n = np.array([-d[1], d[0]])
+    return ImageLine(n, float(n @ p_), np.array([p_, q_]), support)
+
+
+def test_a_family_of_one_is_of_the_other_direction() -> None:
+    # three touchline-like lines meet far to the right; a stray line of nearly their direction
+    # (2 deg off their point, the most supported left) crosses the halfway line mid-way: the
+    # second family is the halfway line, not the stray
+    vp = np.array([6000.0, 100.0])
+    family = [_line((0.0, y), tuple(np.array([0.0, y]) + 0.15 * (vp - [0.0, y])), 800)
+              for y in (150.0, 400.0, 650.0)]
+    angle = math.atan2(100.0 - 560.0, 6000.0) + math.radians(2.0)
+    stray = _line((100.0, 560.0), (1200.0, 560.0 + 1100.0 * math.tan(angle)), 700)
+    halfway = _line((640.0, 200.0), (650.0, 700.0), 400)
+    a, b = group_by_direction(family + [stray, halfway], image_diagonal=1468.6)
+    assert len(a) == 3 and all(any(ln is f for f in family) for ln in a)
+    assert len(b) == 1 and b[0] is halfway
+
+
+@pytest.mark.parametrize("radius, straight", [(1500.0, True), (600.0, False)])
+def test_short_lines_bend_beyond_their_noise(radius: float, straight: bool) -> None:
+    # a 90 px piece of a circle in a 1280 x 720 frame: bending on 1500 px (1 diagonal) it
+    # leaves its chord by 0.7 px, within the pixels' noise, and is straight; on 600 px, by 1.7
+    img = _field(720, 1280)
+    t = np.linspace(-45.0, 45.0, 60) / radius
+    arc = np.column_stack([640 + radius * np.sin(t), 500 - radius * (1 - np.cos(t))])
+    cv2.polylines(img, [np.rint(arc * 16).astype(np.int32)], False, (235, 235, 235), 3,
+                  cv2.LINE_AA, shift=4)
+    frame = np.clip(img, 0, 255).astype(np.uint8)
+    lines = [ln for ln in detect_lines(line_evidence(frame)) if ln.midpoint[1] > 300]
+    assert len(lines) == 1 and lines[0].straight == straight
 
 
 @pytest.mark.parametrize("diagonal", [None, 800.0])
