@@ -440,8 +440,8 @@ MIN_LINE_RADIUS = 2.2
 MIN_SAGITTA_PX = 1.0
 #: a family's vanishing point lies at least this many image diagonals beyond its lines' ends
 VP_MIN_GAP = 0.05
-#: a family of one line is a line pointing at least this far (deg) from the other family's
-#: vanishing point, when one is: WC14's court lines point 14.8 deg or more from the other
+#: the second family is not one whose every line points within this angle (deg) of the first
+#: family's vanishing point: WC14's court lines point 14.8 deg or more from the other
 #: direction's point (a touchline that missed its own family's point by 2 deg, beside a shadow's
 #: edge that took its place, made the second family instead of the halfway line: frame 186)
 FAMILY_SEPARATION_DEG = 5.0
@@ -654,6 +654,21 @@ def _best_vanishing_family(lines: list[ImageLine], tol: float, gap: float = 0.0
     return ok[k] if scores[k] > 0 else None
 
 
+def _vanishing_family(lines: list[ImageLine], tol: float, gap: float) -> list[ImageLine]:
+    """The lines through the best-supported vanishing point of pairs of them (see
+    :func:`_best_vanishing_family`), refined by the point of them all; without a pair that
+    meets, the most supported line alone (the halfway line of a centre view)."""
+    best = _best_vanishing_family(lines, tol, gap)
+    if best is None:
+        return [max(lines, key=lambda ln: ln.support)]
+    family = [ln for ln, k in zip(lines, best) if k]
+    vp = vanishing_point(family)
+    ok = _angle_to_vp(lines, vp) <= tol
+    if gap > 0:
+        ok &= _beyond(lines, vp[None], gap)[0]
+    return [ln for ln, k in zip(lines, ok) if k] or family
+
+
 def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
                        image_diagonal: float | None = None,
                        ) -> tuple[list[ImageLine], list[ImageLine]]:
@@ -670,22 +685,14 @@ def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
     for _ in range(2):
         if not remaining:
             break
-        best = _best_vanishing_family(remaining, tol, gap)
-        if best is None:  # no two lines meet: a family of one (the halfway line of a centre view)
-            pool = remaining
-            if families and len(families[0]) >= 2:  # of the other direction, if there is one
-                away = _angle_to_vp(remaining, vanishing_point(families[0]))
-                pool = [ln for ln, a in zip(remaining, away)
-                        if a > math.radians(FAMILY_SEPARATION_DEG)] or remaining
-            family = [max(pool, key=lambda ln: ln.support)]
-        else:
-            family = [ln for ln, k in zip(remaining, best) if k]
-        if len(family) >= 2:
-            vp = vanishing_point(family)
-            ok = _angle_to_vp(remaining, vp) <= tol
-            if gap > 0:
-                ok &= _beyond(remaining, vp[None], gap)[0]
-            family = [ln for ln, k in zip(remaining, ok) if k] or family
+        family = _vanishing_family(remaining, tol, gap)
+        if families and len(families[0]) >= 2:
+            # the other direction's lines do not all point at the first family's point
+            near = _angle_to_vp(remaining, vanishing_point(families[0])) <= \
+                math.radians(FAMILY_SEPARATION_DEG)
+            if all(k for ln, k in zip(remaining, near) if any(ln is f for f in family)):
+                away = [ln for ln, k in zip(remaining, near) if not k]
+                family = _vanishing_family(away, tol, gap) if away else family
         families.append(family)
         remaining = [ln for ln in remaining if all(ln is not f for f in family)]
     while len(families) < 2:

@@ -162,6 +162,22 @@ def test_a_family_of_one_is_of_the_other_direction() -> None:
     assert len(b) == 1 and b[0] is halfway
 
 
+def test_a_second_family_points_away_from_the_first() -> None:
+    # as above, but two stray lines of nearly the first direction (3 deg off its point) meet
+    # each other far off: they are no family of the other direction, the halfway line is
+    vp = np.array([6000.0, 100.0])
+    family = [_line((0.0, y), tuple(np.array([0.0, y]) + 0.15 * (vp - [0.0, y])), 800)
+              for y in (150.0, 400.0, 650.0)]
+    strays = []
+    for y0, off in ((560.0, 3.0), (690.0, 3.5)):
+        angle = math.atan2(100.0 - y0, 6000.0) + math.radians(off)
+        strays.append(_line((100.0, y0), (1200.0, y0 + 1100.0 * math.tan(angle)), 600))
+    halfway = _line((900.0, 200.0), (910.0, 520.0), 400)
+    a, b = group_by_direction(family + strays + [halfway], image_diagonal=1468.6)
+    assert len(a) == 3 and all(any(ln is f for f in family) for ln in a)
+    assert len(b) == 1 and b[0] is halfway
+
+
 @pytest.mark.parametrize("radius, straight", [(1500.0, True), (600.0, False)])
 def test_short_lines_bend_beyond_their_noise(radius: float, straight: bool) -> None:
     # a 90 px piece of a circle in a 1280 x 720 frame: bending on 1500 px (1 diagonal) it
