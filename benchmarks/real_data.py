@@ -22,6 +22,11 @@ What it measures (one table; every figure printed beside its target)
   median px), reprojection error (our camera projecting every visible truth point, median px),
   focal (median relative), position (median m) and rotation (median deg) errors against the true
   camera.
+* **Stability** on WC14: the same frames re-encoded (JPEG quality 95), with Gaussian noise of
+  one grey level, and 3 % brighter (:data:`PERTURBATIONS`): IoU_part mean (failures 0) and the
+  number of frames whose IoU_part moved by more than 0.05. No viewer sees these changes; a
+  calibration they move was decided on a knife's edge, and the spread is an honest error bar on
+  the WC14 figures (``--skip wc14-stability`` leaves it out: three more WC14 runs).
 * **Time per frame** of ``calibrate_image`` (wall clock around the call), median and 90th
   percentile, per dataset.
 
@@ -381,12 +386,29 @@ def wc14_truths(limit: int | None) -> Iterator[Truth]:
         yield truth
 
 
-def run_wc14(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome], None]
-             ) -> list[FrameOutcome]:
+def _jpeg(image: np.ndarray, quality: int = 95) -> np.ndarray:
+    ok, buf = cv2.imencode(".jpg", image, [cv2.IMWRITE_JPEG_QUALITY, quality])
+    return cv2.imdecode(buf, cv2.IMREAD_COLOR) if ok else image
+
+
+#: changes to a frame no viewer would notice, for the stability rows: a calibration that moves
+#: under them was decided on a knife's edge
+PERTURBATIONS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
+    "JPEG q95": _jpeg,
+    "noise 1": lambda im: np.clip(im + np.random.default_rng(0).normal(0.0, 1.0, im.shape),
+                                  0, 255).astype(np.uint8),
+    "light +3 %": lambda im: np.clip(im.astype(np.float32) * 1.03, 0, 255).astype(np.uint8),
+}
+
+
+def run_wc14(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome], None],
+             perturb: Callable[[np.ndarray], np.ndarray] | None = None) -> list[FrameOutcome]:
     court = load_court("soccer")
     length, width = WC14_TEMPLATE_M
     outs = []
     for image, truth in wc14_frames(limit):
+        if perturb is not None and image is not None:
+            image = perturb(image)
         out = calibrate(calib, image, court, truth)
         out.goal_in_view = truth.goal_in_view
 
@@ -670,6 +692,22 @@ def wc14_ceiling_row(name: str, truths: list[Truth]) -> Row:
                f"{_pct(p.mean)} / {_pct(w.mean)} (n={p.n})")
 
 
+def wc14_stability_row(name: str, base: list[FrameOutcome],
+                       perturbed: dict[str, list[FrameOutcome]]) -> Row:
+    """IoU_part mean (failures 0) of the frames changed as :data:`PERTURBATIONS` says, and how
+    many frames' IoU_part moved by more than 0.05 from the unchanged frames'."""
+    def part(o: FrameOutcome) -> float:
+        return o.iou_part if o.ok and math.isfinite(o.iou_part) else 0.0
+
+    means, moved = [], []
+    for outs in perturbed.values():
+        means.append(_pct(float(np.mean([part(o) for o in outs]))))
+        moved.append(str(sum(abs(part(a) - part(b)) > 0.05 for a, b in zip(base, outs))))
+    return Row(name, f"stability: IoU_part mean (%) / frames moved > 0.05, under "
+                     f"{' | '.join(perturbed)}",
+               f"{' | '.join(means)} / {' | '.join(moved)} of {len(base)}")
+
+
 def vnl_rows(outs: list[FrameOutcome]) -> list[Row]:
     name = "VNL volleyball"
     rows = [completeness_row(name, outs, TARGETS["vnl_complete"])]
@@ -756,7 +794,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--noise-px", type=float, default=2.0, help="self-test noise (px)")
     parser.add_argument("--shift-m", type=float, default=1.0, help="self-test shift (m)")
     parser.add_argument("--seed", type=int, default=0, help="self-test noise seed")
-    parser.add_argument("--skip", nargs="*", default=[], choices=["wc14", "vnl", "renders"],
+    parser.add_argument("--skip", nargs="*", default=[],
+                        choices=["wc14", "wc14-stability", "vnl", "renders"],
                         help="sections to leave out")
     parser.add_argument("--render-seeds", type=int, nargs="+", default=[RENDER_SEED],
                         help=f"render seeds, each a clip per sport, pooled (default "
@@ -792,6 +831,11 @@ def main(argv: list[str] | None = None) -> int:
                 rows += wc14_rows(f"WC14 ({len(outs)} frames)", outs, True)
                 rows.append(wc14_ceiling_row(f"WC14 ({len(outs)} frames)",
                                              list(wc14_truths(args.limit))))
+                if "wc14-stability" not in args.skip:
+                    perturbed = {k: run_wc14(calib, args.limit, lambda o: None, f)
+                                 for k, f in PERTURBATIONS.items()}
+                    rows.append(wc14_stability_row(f"WC14 ({len(outs)} frames)", outs,
+                                                   perturbed))
                 goal = [o for o in outs if o.goal_in_view]
                 rest = [o for o in outs if not o.goal_in_view]
                 rows += wc14_rows(f"WC14, goal in view ({len(goal)})", goal, False)
