@@ -282,8 +282,24 @@ def test_benchmark_self_test_on_real_data(tmp_path, capsys):
     out = capsys.readouterr().out
     assert "HARNESS SELF-TEST" in out
     assert "100.0 / 100.0 (n=3)" in out
+    assert "100.0 | 100.0 | 100.0 / 0 | 0 | 0 of 3" in out  # the oracle is perturbation-proof
     rows = (tmp_path / "real_data_frames.csv").read_text().splitlines()
     assert len(rows) == 1 + 3 + (3 if (WC14.parent / "volleyball_vnl").is_dir() else 0)
+
+
+def test_benchmark_stability_row_counts_moved_frames():
+    bench = _benchmark_module()
+
+    def outcome(status: str, iou: float):
+        return bench.FrameOutcome("wc14", "f", status, 1.0, iou_part=iou)
+
+    base = [outcome("ok", 0.95), outcome("ok", 0.90), outcome("no_fit", float("nan"))]
+    perturbed = {"a": [outcome("ok", 0.94), outcome("no_fit", float("nan")), outcome("ok", 0.6)],
+                 "b": list(base)}
+    row = bench.wc14_stability_row("WC14", base, perturbed)
+    # a: (0.94 + 0 + 0.6) / 3; moved: the failure (0.9 -> 0) and the new fit (0 -> 0.6)
+    assert row.value == "51.3 | 61.7 / 2 | 0 of 3"
+    assert "a | b" in row.metric
 
 
 def test_benchmark_counts_a_raising_calibrator_as_failed():
