@@ -395,9 +395,10 @@ def _jpeg(image: np.ndarray, quality: int = 95) -> np.ndarray:
 #: under them was decided on a knife's edge
 PERTURBATIONS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
     "JPEG q95": _jpeg,
-    "noise 1": lambda im: np.clip(im + np.random.default_rng(0).normal(0.0, 1.0, im.shape),
-                                  0, 255).astype(np.uint8),
-    "light +3 %": lambda im: np.clip(im.astype(np.float32) * 1.03, 0, 255).astype(np.uint8),
+    "noise 1": lambda im: np.clip(np.rint(im + np.random.default_rng(0).normal(
+        0.0, 1.0, im.shape)), 0, 255).astype(np.uint8),
+    "light +3 %": lambda im: np.clip(np.rint(im.astype(np.float32) * 1.03), 0, 255
+                                     ).astype(np.uint8),
 }
 
 
@@ -702,7 +703,8 @@ def wc14_stability_row(name: str, base: list[FrameOutcome],
     means, moved = [], []
     for outs in perturbed.values():
         means.append(_pct(float(np.mean([part(o) for o in outs]))))
-        moved.append(str(sum(abs(part(a) - part(b)) > 0.05 for a, b in zip(base, outs))))
+        moved.append(str(sum(abs(part(a) - part(b)) > 0.05
+                             for a, b in zip(base, outs, strict=True))))
     return Row(name, f"stability: IoU_part mean (%) / frames moved > 0.05, under "
                      f"{' | '.join(perturbed)}",
                f"{' | '.join(means)} / {' | '.join(moved)} of {len(base)}")
@@ -832,8 +834,13 @@ def main(argv: list[str] | None = None) -> int:
                 rows.append(wc14_ceiling_row(f"WC14 ({len(outs)} frames)",
                                              list(wc14_truths(args.limit))))
                 if "wc14-stability" not in args.skip:
-                    perturbed = {k: run_wc14(calib, args.limit, lambda o: None, f)
+                    t0 = time.perf_counter()
+                    # a self-test's oracle draws its noise afresh for each run, as in the first
+                    perturbed = {k: run_wc14(Oracle(args.self_test, args.noise_px, args.shift_m,
+                                                    args.seed) if args.self_test else calib,
+                                             args.limit, lambda o: None, f)
                                  for k, f in PERTURBATIONS.items()}
+                    timings["wc14 stability"] = time.perf_counter() - t0
                     rows.append(wc14_stability_row(f"WC14 ({len(outs)} frames)", outs,
                                                    perturbed))
                 goal = [o for o in outs if o.goal_in_view]

@@ -33,11 +33,11 @@ SURFACE_MARGIN = 0.015
 #: not (VNL completeness 94 -> 99 %, point error p90 266 -> 4 px; WC14 58 -> 59 of 70)
 SMOOTH_STD = 6.0
 #: smooth pixels of the surface's hue (within this angle of it, turned as
-#: :data:`SHADE_HUE_SHIFT_DEG` says) and 0.4-2.5 times its chroma belong to it too: the surface
-#: in shade or in sun (a rendered tennis court half in shade: seeds 2-5,
-#: 5 -> 40 of 40 main-camera frames right; WC14 64 -> 66 of 70 calibrated, IoU_part > 0.8
-#: 55 -> 53, mean 78.8 -> 76.1 %; 0.6-1.7 keeps WC14 but only 12 of the 40 tennis frames);
-#: only for a surface of at least this chroma (a grey one has no hue)
+#: :data:`SHADE_HUE_SHIFT_DEG` says) with 0.4-2.5 times its chroma along that hue belong to it
+#: too: the surface in shade or in sun (when the rule came, at 8 deg and without the turn: a
+#: rendered tennis court half in shade, seeds 2-5, 5 -> 40 of 40 main-camera frames right; WC14
+#: 64 -> 66 of 70 calibrated; 0.6-1.7 kept WC14 but only 12 of the 40 tennis frames); only for
+#: a surface of at least this chroma (a grey one has no hue)
 SHADE_HUE_DEG = 12.0
 SHADE_MIN_RATIO = 0.4
 SHADE_MIN_CHROMA = 15.0
@@ -123,7 +123,7 @@ class ImageLine:
     family: int = -1
     pixels: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)), repr=False)
     bend: float = 0.0
-    sagitta: float = 0.0
+    sagitta: float = math.inf
 
     @property
     def homogeneous(self) -> np.ndarray:
@@ -163,7 +163,8 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
     The dominant colour is the peak of the (a, b) chroma histogram of the smooth pixels of the
     lower two thirds of the frame, or of their luminance for a grey frame (without the bottom
     band, see :data:`GREY_BAND_END`); pixels of its hue in shade or sun count too
-    (:data:`SHADE_HUE_DEG`); the court's surface colours are not needed. ``rank`` 1, 2,
+    (:data:`SHADE_HUE_DEG`, turned towards blue in shade by :data:`SHADE_HUE_SHIFT_DEG`); the
+    court's surface colours are not needed. ``rank`` 1, 2,
     ... takes the histogram's next peaks instead (the next most common surfaces, e.g. the court
     when a hall floor in front of the camera outnumbers it). The mask is empty when there is no
     such peak (:data:`SURFACE_PEAK_SHARE`) or no large region of its colour.
@@ -195,7 +196,7 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
         da = lab[..., 1].astype(np.float32) - (ia * 4 + 2)
         db = lab[..., 2].astype(np.float32) - (ib * 4 + 2)
         close = da * da + db * db < SURFACE_CHROMA**2
-        # in shade (or sun) a surface keeps its hue; its chroma goes with its light
+        # in shade (or sun) a surface's chroma goes with its light, its hue turns a little
         pa, pb = ia * 4 + 2 - 128.0, ib * 4 + 2 - 128.0
         peak_chroma = math.hypot(pa, pb)
         if peak_chroma >= SHADE_MIN_CHROMA:
@@ -436,14 +437,16 @@ SUPPORT_PX = 2.0
 MIN_LINE_RADIUS = 2.2
 #: ... unless the curve leaves its chord by less than this (px), within the pixels' noise: on
 #: WC14 a short goal line at the frame's edge (frame 155) bends on 1.8 diagonals by 0.4 px; of
-#: the 224 circle pieces, none bends by less than 1 px, of the straight lines that bend, 4 of 23
+#: the circle pieces that bend more than MIN_LINE_RADIUS (202 of 224, labelled again with the
+#: GT) none leaves its chord by less than 1 px, of the 23 straight lines that do, 4
 MIN_SAGITTA_PX = 1.0
 #: a family's vanishing point lies at least this many image diagonals beyond its lines' ends
 VP_MIN_GAP = 0.05
 #: the second family is not one whose every line points within this angle (deg) of the first
-#: family's vanishing point: WC14's court lines point 14.8 deg or more from the other
-#: direction's point (a touchline that missed its own family's point by 2 deg, beside a shadow's
-#: edge that took its place, made the second family instead of the halfway line: frame 186)
+#: family's vanishing point, unless no other line is left: WC14's court lines point 14.8 deg or
+#: more from the other direction's point (a touchline that missed its own family's point by
+#: 2 deg, beside a shadow's edge that took its place, made the second family instead of the
+#: halfway line: frame 186)
 FAMILY_SEPARATION_DEG = 5.0
 #: a painted line is this many grey levels brighter than the surface on each side (median)
 LINE_SIDE_CONTRAST = 4.0
@@ -674,10 +677,12 @@ def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
                        ) -> tuple[list[ImageLine], list[ImageLine]]:
     """Split lines into the two families of the court's directions, each through one vanishing
     point (possibly at infinity): RANSAC over pairs of lines, support-weighted, for the first
-    point, then again over the lines left for the second. Returns the two families (largest
-    support first); lines in neither are dropped, and so are pieces of circles
-    (:data:`MIN_LINE_RADIUS`). With ``image_diagonal``, a family's point lies
-    :data:`VP_MIN_GAP` diagonals or more beyond its lines' ends."""
+    point, then again over the lines left for the second, unless all of that family's lines
+    point near the first point (:data:`FAMILY_SEPARATION_DEG`: then over the lines pointing
+    away from it). Returns the two families (largest support first); lines in neither are
+    dropped, and so are pieces of circles (:data:`MIN_LINE_RADIUS`, :data:`MIN_SAGITTA_PX`).
+    With ``image_diagonal``, a family's point lies :data:`VP_MIN_GAP` diagonals or more beyond
+    its lines' ends."""
     tol = math.radians(max_angle_deg)
     gap = VP_MIN_GAP * image_diagonal if image_diagonal else 0.0
     remaining = [ln for ln in lines if ln.straight]

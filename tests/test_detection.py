@@ -127,12 +127,14 @@ def _lab_frame(sun_ab: tuple[float, float], shade_ab: tuple[float, float], h: in
     return cv2.cvtColor(lab8, cv2.COLOR_LAB2BGR)
 
 
-@pytest.mark.parametrize("turn_deg, in_mask", [(0.0, True), (10.0, True), (-10.0, False)])
-def test_shade_turns_towards_blue(turn_deg: float, in_mask: bool) -> None:
-    # grass (hue 120 deg in Lab) in shade at 0.55 of its chroma: lit by the sky, its hue turns
-    # towards blue (WC14: 9 deg at this ratio), never towards yellow
-    hue = math.radians(120.0 + turn_deg)
-    sun = (44.0 * math.cos(math.radians(120.0)), 44.0 * math.sin(math.radians(120.0)))
+@pytest.mark.parametrize("surface_deg, turn_deg, in_mask", [
+    (120.0, 0.0, True), (120.0, 10.0, True), (120.0, -10.0, False),  # grass: blue is up the hue
+    (45.0, -10.0, True), (45.0, 10.0, False)])  # clay: blue is down the hue
+def test_shade_turns_towards_blue(surface_deg: float, turn_deg: float, in_mask: bool) -> None:
+    # a surface in shade at 0.55 of its chroma: lit by the sky, its hue turns towards blue
+    # (WC14's grass: 9 deg at this ratio), never away from it
+    hue = math.radians(surface_deg + turn_deg)
+    sun = (44.0 * math.cos(math.radians(surface_deg)), 44.0 * math.sin(math.radians(surface_deg)))
     shade = (24.2 * math.cos(hue), 24.2 * math.sin(hue))
     mask = surface_mask(_lab_frame(sun, shade))
     assert mask[130:340].mean() > 0.98
