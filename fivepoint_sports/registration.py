@@ -300,14 +300,16 @@ def _circle_quads(C: np.ndarray, vp: np.ndarray, e0: np.ndarray, e1: np.ndarray,
     shape = sides.shape[:2] + (2,)
     img = np.stack([np.broadcast_to(e0, shape), sides[..., 0, :], np.broadcast_to(e1, shape),
                     sides[..., 1, :]], axis=2).reshape(-1, 4, 2)
+    finite = np.isfinite(img).all(axis=(1, 2))
+    with np.errstate(invalid="ignore"):
+        img_area = _signed_area(img)
     for flip in (1.0, -1.0):
         world = np.stack([np.stack([x0, yc + sign * h], -1), np.stack([xc + flip * r, yc], -1),
                           np.stack([x0, yc - sign * h], -1), np.stack([xc - flip * r, yc], -1)],
                          axis=2)
         world = np.broadcast_to(world, shape[:2] + (4, 2)).reshape(-1, 4, 2)
         with np.errstate(invalid="ignore"):
-            keep = np.isfinite(img).all(axis=(1, 2)) & \
-                (_signed_area(img) * _signed_area(world) < 0)
+            keep = finite & (img_area * _signed_area(world) < 0)
         imgs.append(img[keep])
         worlds.append(world[keep])
 
