@@ -567,8 +567,9 @@ def refine_camera_to_lines(camera: Camera, evidence: LineEvidence, model: ModelL
 
 @dataclass
 class Registration:
-    """The court found in a frame: the camera, its score and the matched line samples, and how
-    many hypotheses the search made and found plausible."""
+    """The court found in a frame: the camera (in the frame CONVENTIONS.md reports), its score
+    and the matched line samples (in that frame too), and how many hypotheses the search made
+    and found plausible."""
 
     camera: Camera
     score: float
@@ -628,7 +629,9 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         except DegenerateConfigurationError:
             continue
         cam, matches = refine_camera_to_lines(cam, evidence, model, min_ridge)
-        cam = canonical_camera(cam, court)
+        if canonical_camera(cam, court) is not cam:  # the matches in the reported frame too
+            cam = canonical_camera(cam, court)
+            matches = match_samples(cam, evidence, model, REFINE_SCHEDULE[-1], min_ridge)
         if not plausible(cam.homography[None], principal_point, (w, h), court)[0]:
             # the refinement can slide into a camera the hypotheses were pruned of: one on the
             # ground projects every court line onto the horizon, where one image line explains

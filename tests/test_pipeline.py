@@ -15,7 +15,20 @@ from typer.testing import CliRunner
 
 from fivepoint_sports import Camera, load_court
 from fivepoint_sports.cli import app
+from fivepoint_sports.detection import (
+    detect_ellipse,
+    detect_lines,
+    group_by_direction,
+    line_evidence,
+    painted_lines,
+)
 from fivepoint_sports.pipeline import calibrate_image
+from fivepoint_sports.registration import (
+    canonical_camera,
+    circle_chords,
+    model_lines,
+    register_court,
+)
 
 # each sport's main camera, asymmetric (off the court's symmetry planes, a little roll)
 SCENES = {
@@ -123,3 +136,27 @@ def test_calibrate_command_unknown_court(tmp_path: Path) -> None:
     result = runner.invoke(app, ["calibrate", "x.png", "--court", "cricket", "--csv",
                                  str(tmp_path / "c.csv")])
     assert result.exit_code == 1 and "unknown court" in result.output
+
+
+@pytest.mark.parametrize("sport", sorted(SCENES))
+def test_every_candidate_camera_explains_its_own_matches(sport: str) -> None:
+    # a candidate refined in one half-turn of the court and reported in the other must carry
+    # its matches into the reported frame: its world samples project onto their image points
+    court, truth = load_court(sport), SCENES[sport]
+    img = draw_frame(court, truth, surface=SURFACES[sport], seed=1, occluders=6)
+    evidence = line_evidence(img, court)
+    lines = detect_lines(evidence)
+    families = group_by_direction(painted_lines(lines, img),
+                                  image_diagonal=float(np.hypot(*img.shape[:2])))
+    model = model_lines(court)
+    ellipse = detect_ellipse(evidence, lines) if circle_chords(court, model) else None
+    candidates = register_court(evidence, families, court, np.array([640.0, 360.0]), model,
+                                ellipse=ellipse)
+    assert candidates
+    for reg in candidates:
+        m = reg.matches
+        assert len(m.world) >= 40
+        off = np.sum((reg.camera.project(m.world) - m.image) * m.normals, axis=1)
+        assert np.abs(off).max() <= 3.0 + 1e-6
+        # and the reported frame is the one CONVENTIONS.md fixes
+        assert canonical_camera(reg.camera, court) is reg.camera
