@@ -49,6 +49,8 @@ MAX_ROLL_DEG = 20.0
 MATCH_PX = 3.0
 #: what a projected line length with no line pixel near it costs, against one that has one
 MISS_PENALTY = 1.0
+#: a sample of a court line earns for at most this much image length (px)
+MAX_SAMPLE_PX = 8.0
 #: what a detected line pixel the court leaves unexplained costs, against a matched pixel of
 #: projected line
 UNEXPLAINED_PENALTY = 0.5
@@ -81,7 +83,8 @@ class ModelLines:
 
     ``y_levels``: y of the lines along X; ``x_levels``: x of the lines along Y; ``samples``:
     (S, 3) points on the lines (every ``step`` m); ``tangents``: (S, 3) unit directions there;
-    ``line_index``: (S,) which court line each sample lies on.
+    ``line_index``: (S,) which court line each sample lies on; ``thinning``: every how many
+    of the full samples these are (see :func:`_coarse`).
     """
 
     y_levels: np.ndarray
@@ -89,6 +92,7 @@ class ModelLines:
     samples: np.ndarray
     tangents: np.ndarray
     line_index: np.ndarray
+    thinning: int = 1
 
 
 def model_lines(court: Court, step: float = 0.5) -> ModelLines:
@@ -441,8 +445,9 @@ def score_hypotheses(Hs: np.ndarray, evidence: LineEvidence, model: ModelLines,
     the image length (px) of projected court lines within :data:`MATCH_PX` of a line pixel
     (closer counts more), less :data:`MISS_PENALTY` times the length on the playing surface
     farther than twice that.
-    Each sample stands for the image length of its stretch of line (at most 8 px), so that a
-    hypothesis that crowds the court into a small patch of line pixels earns nothing for it.
+    Each sample stands for the image length of its stretch of line (at most
+    :data:`MAX_SAMPLE_PX` per full sample it stands for), so that a hypothesis that crowds the
+    court into a small patch of line pixels earns nothing for it.
     ``gain``: :func:`line_gain` of the evidence, when already at hand."""
     h, w = evidence.shape
     step = np.linalg.norm(np.diff(model.samples[:2, :2], axis=0)) if len(model.samples) > 1 \
@@ -451,6 +456,10 @@ def score_hypotheses(Hs: np.ndarray, evidence: LineEvidence, model: ModelLines,
     Xt = np.column_stack([model.samples[:, :2] + step * model.tangents[:, :2],
                           np.ones(len(model.samples))])
     scores = np.empty(len(Hs))
+    # a thinned sample stands for as many full ones: its cap too, or a coarse score would
+    # favour courts crowded into a small patch (whose samples stay under the cap) over the
+    # court at its size
+    cap = MAX_SAMPLE_PX * model.thinning
     gain = line_gain(evidence) if gain is None else gain
     Xh, Xt = Xh.astype(np.float32), Xt.astype(np.float32)
     for s in range(0, len(Hs), chunk):
@@ -463,7 +472,7 @@ def score_hypotheses(Hs: np.ndarray, evidence: LineEvidence, model: ModelLines,
             length = np.hypot(Q[..., 0] / Q[..., 2] - u, Q[..., 1] / Q[..., 2] - v)
             inside = (P[..., 2] > 0) & (Q[..., 2] > 0) & (u >= 0) & (u <= w - 1) & \
                 (v >= 0) & (v <= h - 1)
-            length = np.where(inside, np.minimum(length, 8.0), 0.0)
+            length = np.where(inside, np.minimum(length, cap), 0.0)
             index = np.where(inside, v.astype(np.int32) * w + u.astype(np.int32), 0)
         scores[s:s + chunk] = np.sum(gain[index] * length, axis=1)
     return scores
@@ -700,7 +709,8 @@ def unexplained_support(camera: Camera, court: Court,
 def _coarse(model: ModelLines, every: int = 6) -> ModelLines:
     """Every ``every``-th sample, for a first cheap scoring."""
     return ModelLines(model.y_levels, model.x_levels, model.samples[::every],
-                      model.tangents[::every], model.line_index[::every])
+                      model.tangents[::every], model.line_index[::every],
+                      model.thinning * every)
 
 
 def ridge_floor(evidence: LineEvidence) -> float:

@@ -4,10 +4,16 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from synthetic import draw_frame
 
 from fivepoint_sports import Camera, load_court
-from fivepoint_sports.detection import ImageEllipse, ImageLine
-from fivepoint_sports.registration import circle_hypotheses, model_lines
+from fivepoint_sports.detection import ImageEllipse, ImageLine, line_evidence
+from fivepoint_sports.registration import (
+    _coarse,
+    circle_hypotheses,
+    model_lines,
+    score_hypotheses,
+)
 
 
 def _image_line(camera: Camera, a: tuple[float, float], b: tuple[float, float]) -> ImageLine:
@@ -73,3 +79,19 @@ def test_penalty_arc_and_the_area_line_give_the_camera() -> None:
     ellipse = ImageEllipse(_image_conic(cam, (xc, 0.0), r), 300)
     Hs = circle_hypotheses(ellipse, [touchline], [area_line], court, model)
     assert _closest_px(Hs, cam) < 0.01
+
+
+@pytest.mark.parametrize("every", [6, 24])
+def test_a_thinned_model_scores_the_court_as_the_full_one(every: int) -> None:
+    # the search ranks hypotheses by thinned samples first: a thinned sample stands for its
+    # whole stretch of line, so its cap grows with it, else a court at its size is scored
+    # down against one crowded into a corner (whose samples stay under the cap)
+    court = load_court("soccer")
+    truth = Camera.look_at([3.0, -62.0, 19.0], [24.0, 2.0, 0.0], 1300.0, [640.0, 360.0], -0.6)
+    evidence = line_evidence(draw_frame(court, truth, surface=(60, 125, 70), seed=1), court)
+    model = model_lines(court)
+    H = truth.homography[None]
+    full = score_hypotheses(H, evidence, model)[0]
+    thinned = score_hypotheses(H, evidence, _coarse(model, every))[0]
+    assert full > 1000
+    assert thinned == pytest.approx(full, rel=0.1)
