@@ -657,14 +657,20 @@ def _best_vanishing_family(lines: list[ImageLine], tol: float, gap: float = 0.0
     return ok[k] if scores[k] > 0 else None
 
 
-def _vanishing_family(lines: list[ImageLine], tol: float, gap: float) -> list[ImageLine]:
+def _vanishing_family(lines: list[ImageLine], tol: float, gap: float,
+                      lone: bool = False) -> list[ImageLine]:
     """The lines through the best-supported vanishing point of pairs of them (see
     :func:`_best_vanishing_family`), refined by the point of them all; without a pair that
-    meets, the most supported line alone (the halfway line of a centre view)."""
+    meets, the most supported line alone (the halfway line of a centre view), and so too,
+    with ``lone``, when that line outweighs the pair's family."""
     best = _best_vanishing_family(lines, tol, gap)
+    strongest = max(lines, key=lambda ln: ln.support)
     if best is None:
-        return [max(lines, key=lambda ln: ln.support)]
+        return [strongest]
     family = [ln for ln, k in zip(lines, best) if k]
+    if lone and all(ln is not strongest for ln in family) and \
+            strongest.support > sum(ln.support for ln in family):
+        return [strongest]
     vp = vanishing_point(family)
     ok = _angle_to_vp(lines, vp) <= tol
     if gap > 0:
@@ -679,8 +685,10 @@ def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
     point (possibly at infinity): RANSAC over pairs of lines, support-weighted, for the first
     point, then again over the lines left for the second, unless all of that family's lines
     point near the first point (:data:`FAMILY_SEPARATION_DEG`: then over the lines pointing
-    away from it). Returns the two families (largest support first); lines in neither are
-    dropped, and so are pieces of circles (:data:`MIN_LINE_RADIUS`, :data:`MIN_SAGITTA_PX`).
+    away from it); a line that outweighs the second family is that family alone (a halfway
+    line crossed by short strays that meet each other). Returns the two families (largest
+    support first); lines in neither are dropped, and so are pieces of circles
+    (:data:`MIN_LINE_RADIUS`, :data:`MIN_SAGITTA_PX`).
     With ``image_diagonal``, a family's point lies :data:`VP_MIN_GAP` diagonals or more beyond
     its lines' ends."""
     tol = math.radians(max_angle_deg)
@@ -690,7 +698,7 @@ def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
     for _ in range(2):
         if not remaining:
             break
-        family = _vanishing_family(remaining, tol, gap)
+        family = _vanishing_family(remaining, tol, gap, lone=bool(families))
         if families and len(families[0]) >= 2:
             # the other direction's lines do not all point at the first family's point
             near = _angle_to_vp(remaining, vanishing_point(families[0])) <= \

@@ -359,3 +359,21 @@ def test_two_sided_test_removes_a_step_edge() -> None:
     img = np.clip(_field(seed=5), 0, 255).astype(np.uint8)  # stands above grass: one edge
     assert detect_lines(line_evidence(img))  # the plain ridge takes the edge for a line
     assert detect_lines(line_evidence(img, side_contrast=6.0)) == []
+
+
+def test_a_lone_line_outweighs_a_family_of_short_strays() -> None:
+    # the halfway line of a centre view has no partner of its direction; two short strays
+    # that meet each other (beyond their ends) must not take its place as the second family
+    vp = np.array([6000.0, 100.0])
+    family = [_line((0.0, y), tuple(np.array([0.0, y]) + 0.15 * (vp - [0.0, y])), 800)
+              for y in (150.0, 400.0, 650.0)]
+    halfway = _line((380.0, 710.0), (370.0, 170.0), 500)
+    strays = [_line((130.0, 330.0), (300.0, 300.0), 140),
+              _line((570.0, 410.0), (660.0, 375.0), 70)]
+    a, b = group_by_direction(family + strays + [halfway], image_diagonal=1468.6)
+    assert len(a) == 3 and all(any(ln is f for f in family) for ln in a)
+    assert len(b) == 1 and b[0] is halfway
+    # a family that outweighs the line stays
+    strays = [_line(s.endpoints[0], s.endpoints[1], 300) for s in strays]
+    a, b = group_by_direction(family + strays + [halfway], image_diagonal=1468.6)
+    assert len(b) == 2 and all(any(ln is s for s in strays) for ln in b)
