@@ -75,6 +75,11 @@ DISTINCT_PX = 4.0
 REFINE_SCHEDULE = (24.0, 12.0, 6.0, 3.0)
 #: Levenberg-Marquardt iterations at each search but the last
 REFINE_COARSE_ITERATIONS = 4
+#: the best hypotheses by score that take the refinement's first level before the best
+#: ``top_k`` of them are chosen to go on (on WC14 and seven re-encoded, noisier, lighter,
+#: darker or blurred versions of it, 560 frames: IoU_part mean 91.96 -> 92.49 % at 8, 92.31 at
+#: 6, 92.12 at 12; VNL: 10 of the 12 wrong fits put right, one made; about 5 ms a frame)
+PRESCREEN_K = 8
 
 
 @dataclass(frozen=True)
@@ -559,19 +564,28 @@ def refine_camera_to_lines(camera: Camera, evidence: LineEvidence, model: ModelL
                            min_ridge: float, schedule: tuple[float, ...] = REFINE_SCHEDULE,
                            ) -> tuple[Camera, LineMatches]:
     """Sub-pixel camera from the line pixels: match, adjust, shrink the search, repeat."""
+    camera, _ = _refine_levels(camera, evidence, model, min_ridge, schedule)
+    matches = match_samples(camera, evidence, model, schedule[-1], min_ridge)
+    return camera, matches
+
+
+def _refine_levels(camera: Camera, evidence: LineEvidence, model: ModelLines, min_ridge: float,
+                   schedule: tuple[float, ...], converge: bool = True) -> tuple[Camera, bool]:
+    """The levels of :func:`refine_camera_to_lines` (the last one converging unless not
+    ``converge``) and whether they ran to the end (no level ran out of matches)."""
     for level, search in enumerate(schedule):
         matches = match_samples(camera, evidence, model, search, min_ridge)
         if len(matches.world) < 8:
-            break
+            return camera, False
         # the wide searches only bring the camera near; the last one converges
-        iterations = 10 if level == len(schedule) - 1 else REFINE_COARSE_ITERATIONS
+        iterations = 10 if converge and level == len(schedule) - 1 else \
+            REFINE_COARSE_ITERATIONS
         try:
             camera = refine_point_to_line(camera, matches.world, matches.image, matches.normals,
                                           huber_px=1.5, max_iterations=iterations)
         except (DegenerateConfigurationError, ValueError, np.linalg.LinAlgError):
-            break
-    matches = match_samples(camera, evidence, model, schedule[-1], min_ridge)
-    return camera, matches
+            return camera, False
+    return camera, True
 
 
 @dataclass
@@ -591,7 +605,8 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
                    court: Court, principal_point: np.ndarray, model: ModelLines | None = None,
                    top_k: int = 4, ellipse: ImageEllipse | None = None) -> list[Registration]:
     """Cameras that explain the line pixels, best first (empty when no hypothesis survives):
-    the ``top_k`` best hypotheses and the :data:`CIRCLE_REFINE` best circle hypotheses, each
+    the ``top_k`` best hypotheses (after the first level of the refinement for the
+    :data:`PRESCREEN_K` best) and the :data:`CIRCLE_REFINE` best circle hypotheses, each
     refined, implausible refined cameras dropped and near-duplicates merged."""
     model = model or model_lines(court)
     h, w = evidence.shape
@@ -632,12 +647,35 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     found: list[Registration] = []
     min_ridge = ridge_floor(evidence)
     on_ellipse = None if ellipse is None else ellipse_pixels(ellipse, evidence)
-    for H0 in _distinct(np.concatenate([Hs[np.argsort(-scores)[:top_k]], Hc]), court):
+    polylines = court.polylines(0.5)
+    support = _support_pixels(families, on_ellipse, evidence.shape)
+    # an unrefined hypothesis is some pixels off where its lines leave the image lines: the
+    # best PRESCREEN_K take the first, widest level of the refinement and are ranked again,
+    # the best top_k of them (and the circle's) go on through the other levels
+    n_lines = max(PRESCREEN_K, top_k)
+    candidates = np.concatenate([Hs[np.argsort(-scores)[:n_lines]], Hc])
+    kept = _distinct(candidates, court)
+    starts: list[tuple[Camera, bool]] = []
+    from_circle: list[bool] = []
+    for k in kept:
         try:
-            cam = camera_from_homography(H0, principal_point, (w, h))
+            cam = camera_from_homography(candidates[k], principal_point, (w, h))
         except DegenerateConfigurationError:
             continue
-        cam, matches = refine_camera_to_lines(cam, evidence, model, min_ridge)
+        starts.append(_refine_levels(cam, evidence, model, min_ridge, REFINE_SCHEDULE[:1],
+                                     converge=False))
+        from_circle.append(k >= n_lines)
+    lines_only = [i for i, c in enumerate(from_circle) if not c]
+    if len(lines_only) > top_k:
+        Hq = np.array([starts[i][0].homography for i in lines_only])
+        quick = score_hypotheses(Hq, evidence, model, gain=gain) * agreement_factor(
+            surface_agreement(Hq, evidence, court))
+        best = {lines_only[i] for i in np.argsort(-quick, kind="stable")[:top_k]}
+        starts = [st for i, st in enumerate(starts) if from_circle[i] or i in best]
+    for cam, going in starts:
+        if going:
+            cam, _ = _refine_levels(cam, evidence, model, min_ridge, REFINE_SCHEDULE[1:])
+        matches = match_samples(cam, evidence, model, REFINE_SCHEDULE[-1], min_ridge)
         if canonical_camera(cam, court) is not cam:  # the matches in the reported frame too
             cam = canonical_camera(cam, court)
             matches = match_samples(cam, evidence, model, REFINE_SCHEDULE[-1], min_ridge)
@@ -652,17 +690,18 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         H = cam.homography[None]
         final = float(score_hypotheses(H, evidence, model, gain=gain)[0]
                       * agreement_factor(surface_agreement(H, evidence, court))[0])
-        final -= UNEXPLAINED_PENALTY * unexplained_support(cam, court, families, evidence.shape,
-                                                           on_ellipse)
+        final -= UNEXPLAINED_PENALTY * unexplained_support(cam, polylines, support,
+                                                           evidence.shape)
         found.append(Registration(cam, final, matches, n_all, n_plausible))
     return sorted(found, key=lambda r: -r.score)
 
 
-def _distinct(Hs: np.ndarray, court: Court, px: float = DISTINCT_PX) -> np.ndarray:
-    """The homographies, in order, without those that map the court's corners within ``px``
-    of an earlier one's (or of its half-turn's): they would refine to the same camera."""
+def _distinct(Hs: np.ndarray, court: Court, px: float = DISTINCT_PX) -> list[int]:
+    """Indices of the homographies, in order, without those that map the court's corners
+    within ``px`` of an earlier one's (or of its half-turn's): they would refine to the same
+    camera."""
     if len(Hs) < 2:
-        return Hs
+        return list(range(len(Hs)))
     corners = np.array([[sx * court.length / 2, sy * court.width / 2, 1.0]
                         for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))])
     with np.errstate(all="ignore"):
@@ -673,37 +712,41 @@ def _distinct(Hs: np.ndarray, court: Court, px: float = DISTINCT_PX) -> np.ndarr
         if not any(np.nanmax(np.abs(uv[k] - uv[j])) < px or
                    np.nanmax(np.abs(uv[k] - uv[j][[2, 3, 0, 1]])) < px for j in kept):
             kept.append(k)
-    return Hs[kept]
+    return kept
 
 
-def unexplained_support(camera: Camera, court: Court,
-                        families: tuple[list[ImageLine], list[ImageLine]],
-                        shape: tuple[int, int], circle_px: np.ndarray | None = None,
-                        ) -> float:
-    """Line pixels of the detected court-direction lines (and of the detected ellipse,
-    ``circle_px`` (N, 2)) that the camera's court does not explain (farther than 4 px
-    from every projected court line): a camera that fits a look-alike edge (a free zone's
-    border, a board's foot) leaves the real line unexplained, one that shows a corner of the
-    court only leaves the circle."""
+def _support_pixels(families: tuple[list[ImageLine], list[ImageLine]],
+                    circle_px: np.ndarray | None, shape: tuple[int, int]) -> np.ndarray:
+    """(P, 2) integer pixels in the image of the families' lines and of the circle's pixels
+    ``circle_px`` (N, 2), each set's own (a pixel two lines share counts for both)."""
+    h, w = shape
+    sets = [line.pixels for line in families[0] + families[1]]
+    if circle_px is not None:
+        sets.append(circle_px)
+    if not sets:
+        return np.zeros((0, 2), int)
+    px = np.round(np.concatenate(sets)).astype(int)
+    inside = (px[:, 0] >= 0) & (px[:, 0] < w) & (px[:, 1] >= 0) & (px[:, 1] < h)
+    return px[inside]
+
+
+def unexplained_support(camera: Camera, polylines: list[np.ndarray], pixels: np.ndarray,
+                        shape: tuple[int, int]) -> float:
+    """How many of the ``pixels`` (:func:`_support_pixels`: of the detected court-direction
+    lines and of the detected ellipse) the camera's court (its ``polylines``) does not explain,
+    farther than 4 px from every projected court line: a camera that fits a look-alike edge (a
+    free zone's border, a board's foot) leaves the real line unexplained, one that shows a
+    corner of the court only leaves the circle."""
     h, w = shape
     drawn = np.zeros((h, w), np.uint8)
-    for poly in court.polylines(0.5):
+    for poly in polylines:
         uv = camera.project(poly)
         ok = np.isfinite(uv).all(axis=1) & (np.abs(uv) < 4 * max(h, w)).all(axis=1)
         for run in np.split(uv, np.flatnonzero(~ok)):
             run = run[np.isfinite(run).all(axis=1)]
             if len(run) >= 2:
                 cv2.polylines(drawn, [np.round(run).astype(np.int32)], False, 1, 9)
-    total = 0.0
-    sets = [line.pixels for line in families[0] + families[1]]
-    if circle_px is not None:
-        sets.append(circle_px)
-    for pixels in sets:
-        px = np.round(pixels).astype(int)
-        inside = (px[:, 0] >= 0) & (px[:, 0] < w) & (px[:, 1] >= 0) & (px[:, 1] < h)
-        px = px[inside]
-        total += float(np.sum(drawn[px[:, 1], px[:, 0]] == 0))
-    return total
+    return float(np.sum(drawn[pixels[:, 1], pixels[:, 0]] == 0))
 
 
 def _coarse(model: ModelLines, every: int = 6) -> ModelLines:

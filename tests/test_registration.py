@@ -9,9 +9,13 @@ from synthetic import draw_frame
 from fivepoint_sports import Camera, load_court
 from fivepoint_sports.detection import ImageEllipse, ImageLine, line_evidence
 from fivepoint_sports.registration import (
+    REFINE_SCHEDULE,
     _coarse,
+    _refine_levels,
     circle_hypotheses,
     model_lines,
+    refine_camera_to_lines,
+    ridge_floor,
     score_hypotheses,
 )
 
@@ -95,3 +99,25 @@ def test_a_thinned_model_scores_the_court_as_the_full_one(every: int) -> None:
     thinned = score_hypotheses(H, evidence, _coarse(model, every))[0]
     assert full > 1000
     assert thinned == pytest.approx(full, rel=0.1)
+
+
+def test_the_refinement_split_after_its_first_level_is_the_whole_refinement() -> None:
+    # register_court refines its best hypotheses one level, ranks them again and takes the
+    # best on from where they are: for those, the split run must be the unsplit one
+    court = load_court("soccer")
+    truth = Camera.look_at([3.0, -62.0, 19.0], [24.0, 2.0, 0.0], 1300.0, [640.0, 360.0], -0.6)
+    evidence = line_evidence(draw_frame(court, truth, surface=(60, 125, 70), seed=1), court)
+    model = model_lines(court)
+    start = Camera.look_at([4.0, -60.0, 18.0], [23.0, 3.0, 0.0], 1250.0, [640.0, 360.0], -0.2)
+    floor = ridge_floor(evidence)
+    whole, matches = refine_camera_to_lines(start, evidence, model, floor)
+    first, going = _refine_levels(start, evidence, model, floor, REFINE_SCHEDULE[:1],
+                                  converge=False)
+    assert going
+    rest, _ = _refine_levels(first, evidence, model, floor, REFINE_SCHEDULE[1:])
+    np.testing.assert_array_equal(rest.R, whole.R)
+    np.testing.assert_array_equal(rest.centre, whole.centre)
+    assert rest.focal_px == whole.focal_px
+    # and it found the camera
+    assert abs(whole.focal_px / truth.focal_px - 1) < 0.01
+    assert np.linalg.norm(whole.centre - truth.centre) < 0.5
