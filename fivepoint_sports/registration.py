@@ -652,8 +652,9 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     # an unrefined hypothesis is some pixels off where its lines leave the image lines: the
     # best PRESCREEN_K take the first, widest level of the refinement and are ranked again,
     # the best top_k of them (and the circle's) go on through the other levels
-    n_lines = max(PRESCREEN_K, top_k)
-    candidates = np.concatenate([Hs[np.argsort(-scores)[:n_lines]], Hc])
+    best_lines = Hs[np.argsort(-scores)[:max(PRESCREEN_K, top_k)]]
+    n_lines = len(best_lines)
+    candidates = np.concatenate([best_lines, Hc])
     kept = _distinct(candidates, court)
     starts: list[tuple[Camera, bool]] = []
     from_circle: list[bool] = []
