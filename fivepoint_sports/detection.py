@@ -668,8 +668,7 @@ def _vanishing_family(lines: list[ImageLine], tol: float, gap: float,
     if best is None:
         return [strongest]
     family = [ln for ln, k in zip(lines, best) if k]
-    if lone and all(ln is not strongest for ln in family) and \
-            strongest.support > sum(ln.support for ln in family):
+    if lone and strongest.support > sum(ln.support for ln in family):
         return [strongest]
     vp = vanishing_point(family)
     ok = _angle_to_vp(lines, vp) <= tol
@@ -705,7 +704,7 @@ def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
                 math.radians(FAMILY_SEPARATION_DEG)
             if all(k for ln, k in zip(remaining, near) if any(ln is f for f in family)):
                 away = [ln for ln, k in zip(remaining, near) if not k]
-                family = _vanishing_family(away, tol, gap) if away else family
+                family = _vanishing_family(away, tol, gap, lone=True) if away else family
         families.append(family)
         remaining = [ln for ln in remaining if all(ln is not f for f in family)]
     while len(families) < 2:

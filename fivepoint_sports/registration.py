@@ -49,7 +49,8 @@ MAX_ROLL_DEG = 20.0
 MATCH_PX = 3.0
 #: what a projected line length with no line pixel near it costs, against one that has one
 MISS_PENALTY = 1.0
-#: a sample of a court line earns for at most this much image length (px)
+#: a sample of a court line earns for at most this much image length (px), per full sample it
+#: stands for
 MAX_SAMPLE_PX = 8.0
 #: what a detected line pixel the court leaves unexplained costs, against a matched pixel of
 #: projected line
@@ -78,7 +79,7 @@ REFINE_COARSE_ITERATIONS = 4
 #: the best hypotheses by score that take the refinement's first level before the best
 #: ``top_k`` of them are chosen to go on (on WC14 and seven re-encoded, noisier, lighter,
 #: darker or blurred versions of it, 560 frames: IoU_part mean 91.96 -> 92.49 % at 8, 92.31 at
-#: 6, 92.12 at 12; VNL: 10 of the 12 wrong fits put right, one made; about 5 ms a frame)
+#: 6, 92.12 at 12; VNL: 10 of the 12 wrong fits put right, one made; 5-10 ms a frame)
 PRESCREEN_K = 8
 
 
@@ -571,8 +572,8 @@ def refine_camera_to_lines(camera: Camera, evidence: LineEvidence, model: ModelL
 
 def _refine_levels(camera: Camera, evidence: LineEvidence, model: ModelLines, min_ridge: float,
                    schedule: tuple[float, ...], converge: bool = True) -> tuple[Camera, bool]:
-    """The levels of :func:`refine_camera_to_lines` (the last one converging unless not
-    ``converge``) and whether they ran to the end (no level ran out of matches)."""
+    """The levels of :func:`refine_camera_to_lines` (the last one converging, if ``converge``)
+    and whether every level ran (none ran out of matches or failed)."""
     for level, search in enumerate(schedule):
         matches = match_samples(camera, evidence, model, search, min_ridge)
         if len(matches.world) < 8:
@@ -650,36 +651,36 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     polylines = court.polylines(0.5)
     support = _support_pixels(families, on_ellipse, evidence.shape)
     # an unrefined hypothesis is some pixels off where its lines leave the image lines: the
-    # best PRESCREEN_K take the first, widest level of the refinement and are ranked again,
-    # the best top_k of them (and the circle's) go on through the other levels
-    best_lines = Hs[np.argsort(-scores)[:max(PRESCREEN_K, top_k)]]
-    n_lines = len(best_lines)
-    candidates = np.concatenate([best_lines, Hc])
-    kept = _distinct(candidates, court)
-    starts: list[tuple[Camera, bool]] = []
-    from_circle: list[bool] = []
-    for k in kept:
+    # best PRESCREEN_K take the first, widest level of the refinement and are ranked again;
+    # the best top_k of them, and the circle's best, go on through the other levels
+
+    def first_level(H0: np.ndarray) -> tuple[Camera, bool] | None:
         try:
-            cam = camera_from_homography(candidates[k], principal_point, (w, h))
+            cam = camera_from_homography(H0, principal_point, (w, h))
         except DegenerateConfigurationError:
-            continue
-        starts.append(_refine_levels(cam, evidence, model, min_ridge, REFINE_SCHEDULE[:1],
-                                     converge=False))
-        from_circle.append(k >= n_lines)
-    lines_only = [i for i, c in enumerate(from_circle) if not c]
-    if len(lines_only) > top_k:
-        Hq = np.array([starts[i][0].homography for i in lines_only])
+            return None
+        return _refine_levels(cam, evidence, model, min_ridge, REFINE_SCHEDULE[:1],
+                              converge=False)
+
+    ranked = Hs[np.argsort(-scores)[:max(PRESCREEN_K, top_k)]]
+    first = {k: st for k in _distinct(ranked, court) if (st := first_level(ranked[k]))}
+    chosen = list(first)
+    if len(chosen) > top_k:
+        Hq = np.array([first[k][0].homography for k in chosen])
         quick = score_hypotheses(Hq, evidence, model, gain=gain) * agreement_factor(
             surface_agreement(Hq, evidence, court))
-        best = {lines_only[i] for i in np.argsort(-quick, kind="stable")[:top_k]}
-        starts = [st for i, st in enumerate(starts) if from_circle[i] or i in best]
+        chosen = [chosen[i] for i in np.argsort(-quick, kind="stable")[:top_k]]
+    starts = []
+    pool = np.concatenate([ranked[chosen], Hc]) if chosen else Hc
+    for k in _distinct(pool, court):  # a circle's hypothesis unless a chosen one is it
+        st = first[chosen[k]] if k < len(chosen) else first_level(pool[k])
+        if st is not None:
+            starts.append(st)
     for cam, going in starts:
         if going:
             cam, _ = _refine_levels(cam, evidence, model, min_ridge, REFINE_SCHEDULE[1:])
+        cam = canonical_camera(cam, court)  # the matches in the reported frame too
         matches = match_samples(cam, evidence, model, REFINE_SCHEDULE[-1], min_ridge)
-        if canonical_camera(cam, court) is not cam:  # the matches in the reported frame too
-            cam = canonical_camera(cam, court)
-            matches = match_samples(cam, evidence, model, REFINE_SCHEDULE[-1], min_ridge)
         if not plausible(cam.homography[None], principal_point, (w, h), court)[0]:
             # the refinement can slide into a camera the hypotheses were pruned of: one on the
             # ground projects every court line onto the horizon, where one image line explains

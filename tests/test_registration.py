@@ -7,7 +7,15 @@ import pytest
 from synthetic import draw_frame
 
 from fivepoint_sports import Camera, load_court
-from fivepoint_sports.detection import ImageEllipse, ImageLine, line_evidence
+from fivepoint_sports.detection import (
+    ImageEllipse,
+    ImageLine,
+    detect_ellipse,
+    detect_lines,
+    group_by_direction,
+    line_evidence,
+    painted_lines,
+)
 from fivepoint_sports.registration import (
     REFINE_SCHEDULE,
     _coarse,
@@ -15,6 +23,7 @@ from fivepoint_sports.registration import (
     circle_hypotheses,
     model_lines,
     refine_camera_to_lines,
+    register_court,
     ridge_floor,
     score_hypotheses,
 )
@@ -110,7 +119,7 @@ def test_the_refinement_split_after_its_first_level_is_the_whole_refinement() ->
     model = model_lines(court)
     start = Camera.look_at([4.0, -60.0, 18.0], [23.0, 3.0, 0.0], 1250.0, [640.0, 360.0], -0.2)
     floor = ridge_floor(evidence)
-    whole, matches = refine_camera_to_lines(start, evidence, model, floor)
+    whole, _ = refine_camera_to_lines(start, evidence, model, floor)
     first, going = _refine_levels(start, evidence, model, floor, REFINE_SCHEDULE[:1],
                                   converge=False)
     assert going
@@ -121,3 +130,21 @@ def test_the_refinement_split_after_its_first_level_is_the_whole_refinement() ->
     # and it found the camera
     assert abs(whole.focal_px / truth.focal_px - 1) < 0.01
     assert np.linalg.norm(whole.centre - truth.centre) < 0.5
+
+
+@pytest.mark.parametrize("target_x", [-10.0, 0.0])
+def test_the_circle_gives_the_camera_beside_few_lines(target_x: float) -> None:
+    # at x = 0 the frame shows one line of each direction and the centre circle: no line
+    # hypothesis, the circle's alone must reach the refinement; at -10, two and three lines
+    court = load_court("soccer")
+    truth = Camera.look_at([10.0, -60.0, 20.0], [target_x, 3.0, 0.0], 1600.0, [640.0, 360.0])
+    image = draw_frame(court, truth, surface=(60, 125, 70), seed=1)
+    evidence = line_evidence(image, court)
+    lines = detect_lines(evidence)
+    families = group_by_direction(painted_lines(lines, image), image_diagonal=1468.6)
+    model = model_lines(court)
+    found = register_court(evidence, families, court, np.array([640.0, 360.0]), model,
+                           ellipse=detect_ellipse(evidence, lines))
+    assert found
+    assert abs(found[0].camera.focal_px / truth.focal_px - 1) < 0.01
+    assert np.linalg.norm(found[0].camera.centre - truth.centre) < 0.5
