@@ -670,7 +670,7 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         quick = score_hypotheses(Hq, evidence, model, gain=gain) * agreement_factor(
             surface_agreement(Hq, evidence, court))
         chosen = [chosen[i] for i in np.argsort(-quick, kind="stable")[:top_k]]
-    starts = []
+    starts: list[tuple[Camera, bool]] = []
     pool = np.concatenate([ranked[chosen], Hc]) if chosen else Hc
     for k in _distinct(pool, court):  # a circle's hypothesis unless a chosen one is it
         st = first[chosen[k]] if k < len(chosen) else first_level(pool[k])
