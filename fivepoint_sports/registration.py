@@ -435,6 +435,14 @@ def agreement_factor(agreement: np.ndarray) -> np.ndarray:
     return agreement ** AGREEMENT_POWER
 
 
+def agreed(scores: np.ndarray, agreement: np.ndarray) -> np.ndarray:
+    """Line scores weighed by the surface agreement (:func:`agreement_factor`): a positive score
+    shrinks with a poor agreement and a negative one grows more negative (a product alone would
+    lift it towards 0)."""
+    f = agreement_factor(agreement)
+    return np.where(scores >= 0, scores * f, scores * (2.0 - f))
+
+
 def line_gain(evidence: LineEvidence) -> np.ndarray:
     """What a unit of projected court line earns at each pixel (flattened, float32): up to 1
     near a line pixel, less :data:`MISS_PENALTY` on the surface farther than twice
@@ -630,8 +638,8 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     # of them are refined whatever the others score
     Hc = Hs[circular]
     if len(Hc):
-        Hc = Hc[np.argsort(-score_hypotheses(Hc, evidence, model, gain=gain) * agreement_factor(
-            surface_agreement(Hc, evidence, court)))[:CIRCLE_REFINE]]
+        Hc = Hc[np.argsort(-agreed(score_hypotheses(Hc, evidence, model, gain=gain),
+                                   surface_agreement(Hc, evidence, court)))[:CIRCLE_REFINE]]
     # coarse samples for all (sparser ones first when there are many), the full ones for the best
     if len(Hs) > SPARSE_KEEP:
         sparse = score_hypotheses(Hs, evidence, _coarse(model, 24), gain=gain)
@@ -641,10 +649,10 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     if len(Hs) > AGREEMENT_KEEP:  # the agreement only for the best of the coarse scores
         top = np.argsort(-scores)[:AGREEMENT_KEEP]
         Hs, scores = Hs[top], scores[top]
-    scores = scores * agreement_factor(surface_agreement(Hs, evidence, court))
+    scores = agreed(scores, surface_agreement(Hs, evidence, court))
     Hs = Hs[np.argsort(-scores)[:COARSE_KEEP]]
-    scores = score_hypotheses(Hs, evidence, model, gain=gain) * agreement_factor(
-        surface_agreement(Hs, evidence, court))
+    scores = agreed(score_hypotheses(Hs, evidence, model, gain=gain),
+                    surface_agreement(Hs, evidence, court))
     found: list[Registration] = []
     min_ridge = ridge_floor(evidence)
     on_ellipse = None if ellipse is None else ellipse_pixels(ellipse, evidence)
@@ -667,8 +675,8 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     chosen = list(first)
     if len(chosen) > top_k:
         Hq = np.array([first[k][0].homography for k in chosen])
-        quick = score_hypotheses(Hq, evidence, model, gain=gain) * agreement_factor(
-            surface_agreement(Hq, evidence, court))
+        quick = agreed(score_hypotheses(Hq, evidence, model, gain=gain),
+                       surface_agreement(Hq, evidence, court))
         chosen = [chosen[i] for i in np.argsort(-quick, kind="stable")[:top_k]]
     starts: list[tuple[Camera, bool]] = []
     pool = np.concatenate([ranked[chosen], Hc]) if chosen else Hc
@@ -690,8 +698,8 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
                abs(cam.focal_px / r.camera.focal_px - 1) < 0.02 for r in found):
             continue
         H = cam.homography[None]
-        final = float(score_hypotheses(H, evidence, model, gain=gain)[0]
-                      * agreement_factor(surface_agreement(H, evidence, court))[0])
+        final = float(agreed(score_hypotheses(H, evidence, model, gain=gain),
+                             surface_agreement(H, evidence, court))[0])
         final -= UNEXPLAINED_PENALTY * unexplained_support(cam, polylines, support,
                                                            evidence.shape)
         found.append(Registration(cam, final, matches, n_all, n_plausible))

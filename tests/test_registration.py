@@ -20,6 +20,7 @@ from fivepoint_sports.registration import (
     REFINE_SCHEDULE,
     _coarse,
     _refine_levels,
+    agreed,
     circle_hypotheses,
     model_lines,
     refine_camera_to_lines,
@@ -148,3 +149,11 @@ def test_the_circle_gives_the_camera_beside_few_lines(target_x: float) -> None:
     assert found
     assert abs(found[0].camera.focal_px / truth.focal_px - 1) < 0.01
     assert np.linalg.norm(found[0].camera.centre - truth.centre) < 0.5
+
+
+def test_a_poor_surface_agreement_lowers_every_score() -> None:
+    # a product would lift a negative score towards 0 as the agreement falls
+    scores = np.array([100.0, 100.0, -100.0, -100.0])
+    out = agreed(scores, np.array([1.0, 0.5, 1.0, 0.5]))
+    assert out[0] == 100.0 and out[1] < out[0]
+    assert out[2] == -100.0 and out[3] < out[2]
