@@ -9,6 +9,14 @@ import numpy as np
 
 from fivepoint_sports.camera import Camera
 from fivepoint_sports.courts import Court
+from fivepoint_sports.detection import (
+    detect_ellipse,
+    detect_lines,
+    group_by_direction,
+    line_evidence,
+    painted_lines,
+)
+from fivepoint_sports.registration import Registration, circle_chords, model_lines, register_court
 
 
 def draw_frame(court: Court, camera: Camera, size: tuple[int, int] = (1280, 720),
@@ -42,3 +50,17 @@ def draw_frame(court: Court, camera: Camera, size: tuple[int, int] = (1280, 720)
         cv2.ellipse(img, c, ax, 0, 0, 360, tuple(float(v) for v in rng.uniform(20, 200, 3)), -1)
     img += rng.normal(0, noise, img.shape)
     return np.clip(img, 0, 255).astype(np.uint8)
+
+
+def court_candidates(image: np.ndarray, court: Court) -> list[Registration]:
+    """The candidate cameras ``register_court`` finds in a frame, from its line evidence, lines,
+    their families and the court's circle (when it has one), as the pipeline makes them."""
+    evidence = line_evidence(image, court)
+    lines = detect_lines(evidence)
+    families = group_by_direction(painted_lines(lines, image),
+                                  image_diagonal=float(np.hypot(*image.shape[:2])))
+    model = model_lines(court)
+    ellipse = detect_ellipse(evidence, lines) if circle_chords(court, model) else None
+    h, w = image.shape[:2]
+    return register_court(evidence, families, court, np.array([w / 2.0, h / 2.0]), model,
+                          ellipse=ellipse)

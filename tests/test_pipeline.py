@@ -10,25 +10,13 @@ import cv2
 import numpy as np
 import pytest
 from conftest import rotation_error_deg
-from synthetic import draw_frame
+from synthetic import court_candidates, draw_frame
 from typer.testing import CliRunner
 
 from fivepoint_sports import Camera, load_court
 from fivepoint_sports.cli import app
-from fivepoint_sports.detection import (
-    detect_ellipse,
-    detect_lines,
-    group_by_direction,
-    line_evidence,
-    painted_lines,
-)
 from fivepoint_sports.pipeline import calibrate_image
-from fivepoint_sports.registration import (
-    canonical_camera,
-    circle_chords,
-    model_lines,
-    register_court,
-)
+from fivepoint_sports.registration import canonical_camera
 
 # each sport's main camera, asymmetric (off the court's symmetry planes, a little roll)
 SCENES = {
@@ -143,15 +131,8 @@ def test_every_candidate_camera_explains_its_own_matches(sport: str) -> None:
     # a candidate refined in one half-turn of the court and reported in the other must carry
     # its matches into the reported frame: its world samples project onto their image points
     court, truth = load_court(sport), SCENES[sport]
-    img = draw_frame(court, truth, surface=SURFACES[sport], seed=1, occluders=6)
-    evidence = line_evidence(img, court)
-    lines = detect_lines(evidence)
-    families = group_by_direction(painted_lines(lines, img),
-                                  image_diagonal=float(np.hypot(*img.shape[:2])))
-    model = model_lines(court)
-    ellipse = detect_ellipse(evidence, lines) if circle_chords(court, model) else None
-    candidates = register_court(evidence, families, court, np.array([640.0, 360.0]), model,
-                                ellipse=ellipse)
+    candidates = court_candidates(
+        draw_frame(court, truth, surface=SURFACES[sport], seed=1, occluders=6), court)
     assert candidates
     for reg in candidates:
         m = reg.matches

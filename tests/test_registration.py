@@ -4,18 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from synthetic import draw_frame
+from synthetic import court_candidates, draw_frame
 
 from fivepoint_sports import Camera, load_court
-from fivepoint_sports.detection import (
-    ImageEllipse,
-    ImageLine,
-    detect_ellipse,
-    detect_lines,
-    group_by_direction,
-    line_evidence,
-    painted_lines,
-)
+from fivepoint_sports.courts import Court
+from fivepoint_sports.detection import ImageEllipse, ImageLine, LineEvidence, line_evidence
 from fivepoint_sports.registration import (
     REFINE_SCHEDULE,
     _coarse,
@@ -24,7 +17,6 @@ from fivepoint_sports.registration import (
     circle_hypotheses,
     model_lines,
     refine_camera_to_lines,
-    register_court,
     ridge_floor,
     score_hypotheses,
 )
@@ -95,14 +87,20 @@ def test_penalty_arc_and_the_area_line_give_the_camera() -> None:
     assert _closest_px(Hs, cam) < 0.01
 
 
+def _soccer_view() -> tuple[Court, Camera, LineEvidence]:
+    """A synthetic soccer frame's court, camera and line evidence."""
+    court = load_court("soccer")
+    truth = Camera.look_at([3.0, -62.0, 19.0], [24.0, 2.0, 0.0], 1300.0, [640.0, 360.0], -0.6)
+    return court, truth, line_evidence(draw_frame(court, truth, surface=(60, 125, 70), seed=1),
+                                       court)
+
+
 @pytest.mark.parametrize("every", [6, 24])
 def test_a_thinned_model_scores_the_court_as_the_full_one(every: int) -> None:
     # the search ranks hypotheses by thinned samples first: a thinned sample stands for its
     # whole stretch of line, so its cap grows with it, else a court at its size is scored
     # down against one crowded into a corner (whose samples stay under the cap)
-    court = load_court("soccer")
-    truth = Camera.look_at([3.0, -62.0, 19.0], [24.0, 2.0, 0.0], 1300.0, [640.0, 360.0], -0.6)
-    evidence = line_evidence(draw_frame(court, truth, surface=(60, 125, 70), seed=1), court)
+    court, truth, evidence = _soccer_view()
     model = model_lines(court)
     H = truth.homography[None]
     full = score_hypotheses(H, evidence, model)[0]
@@ -114,9 +112,7 @@ def test_a_thinned_model_scores_the_court_as_the_full_one(every: int) -> None:
 def test_the_refinement_split_after_its_first_level_is_the_whole_refinement() -> None:
     # register_court refines its best hypotheses one level, ranks them again and takes the
     # best on from where they are: for those, the split run must be the unsplit one
-    court = load_court("soccer")
-    truth = Camera.look_at([3.0, -62.0, 19.0], [24.0, 2.0, 0.0], 1300.0, [640.0, 360.0], -0.6)
-    evidence = line_evidence(draw_frame(court, truth, surface=(60, 125, 70), seed=1), court)
+    court, truth, evidence = _soccer_view()
     model = model_lines(court)
     start = Camera.look_at([4.0, -60.0, 18.0], [23.0, 3.0, 0.0], 1250.0, [640.0, 360.0], -0.2)
     floor = ridge_floor(evidence)
@@ -139,13 +135,7 @@ def test_the_circle_gives_the_camera_beside_few_lines(target_x: float) -> None:
     # hypothesis, the circle's alone must reach the refinement; at -10, two and three lines
     court = load_court("soccer")
     truth = Camera.look_at([10.0, -60.0, 20.0], [target_x, 3.0, 0.0], 1600.0, [640.0, 360.0])
-    image = draw_frame(court, truth, surface=(60, 125, 70), seed=1)
-    evidence = line_evidence(image, court)
-    lines = detect_lines(evidence)
-    families = group_by_direction(painted_lines(lines, image), image_diagonal=1468.6)
-    model = model_lines(court)
-    found = register_court(evidence, families, court, np.array([640.0, 360.0]), model,
-                           ellipse=detect_ellipse(evidence, lines))
+    found = court_candidates(draw_frame(court, truth, surface=(60, 125, 70), seed=1), court)
     assert found
     assert abs(found[0].camera.focal_px / truth.focal_px - 1) < 0.01
     assert np.linalg.norm(found[0].camera.centre - truth.centre) < 0.5
