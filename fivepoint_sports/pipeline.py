@@ -54,8 +54,9 @@ from .registration import (
 #: the court's surround, gave every right fit (matched 0.86-0.90; wrong fits 0.35-0.65)
 SURFACE_CANDIDATES = 4
 #: a fit is trusted when at least this share of the model samples in view found a line pixel
-#: (WC14 and its three stability variants, 273 fits: right 0.58-0.99, wrong 0.50-0.53; VNL:
-#: right 0.655 or more, eight wrong 0.565-0.611; renders: right 0.86-0.97),
+#: (when set, before the search's prescreen: WC14 and its three stability variants, 273 fits:
+#: right 0.58-0.99, wrong 0.50-0.53; VNL: right 0.655 or more, eight wrong 0.565-0.611, of
+#: which the prescreen later put most right; renders: right 0.86-0.97),
 MIN_MATCHED_FRACTION = 0.55
 #: and at least this many did
 MIN_MATCHED = 40
