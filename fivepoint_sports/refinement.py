@@ -69,6 +69,32 @@ def residuals_and_jacobian(f: float, R: np.ndarray, C: np.ndarray, pp: np.ndarra
     return r, J, float(z.min())
 
 
+def line_residuals_and_jacobian(f: float, R: np.ndarray, C: np.ndarray, pp: np.ndarray,
+                                x: np.ndarray, X: np.ndarray, n: np.ndarray,
+                                jacobian: bool = True
+                                ) -> tuple[np.ndarray, np.ndarray | None, float]:
+    """Point-to-line residuals ``n . (pi(X) - x)`` (M,) and their Jacobian (M, 7): the rows of
+    :func:`residuals_and_jacobian` combined along each normal ``n`` (M, 2), without forming
+    them (the refinement against line pixels spends most of its time here)."""
+    Xc = (X - C) @ R.T
+    z = Xc[:, 2]
+    a = Xc[:, 0] / z
+    b = Xc[:, 1] / z
+    n0, n1 = n[:, 0], n[:, 1]
+    e = n0 * (f * a + pp[0] - x[:, 0]) + n1 * (f * b + pp[1] - x[:, 1])
+    if not jacobian:
+        return e, None, float(z.min())
+    J = np.empty((len(X), 7))
+    J[:, 0] = n0 * a + n1 * b
+    J[:, 1] = n0 * (-f * a * b) + n1 * (-f * (1.0 + b * b))
+    J[:, 2] = n0 * (f * (1.0 + a * a)) + n1 * (f * a * b)
+    J[:, 3] = n0 * (-f * b) + n1 * (f * a)
+    fz = (f / z)[:, None]
+    J[:, 4:7] = n0[:, None] * (-fz * (R[0] - a[:, None] * R[2])) + \
+        n1[:, None] * (-fz * (R[1] - b[:, None] * R[2]))
+    return e, J, float(z.min())
+
+
 @dataclass(frozen=True)
 class RefinementReport:
     """How a refinement went: iterations taken, costs (sum of squared residuals, px^2)."""
@@ -226,9 +252,7 @@ def refine_point_to_line(camera: Camera, world_points: Any, image_points: Any, n
     f, R, C, pp = camera.focal_px, camera.R.copy(), camera.centre.copy(), camera.principal_point
 
     def project_residuals(f: float, R: np.ndarray, C: np.ndarray, jac: bool) -> tuple:
-        r, J, depth = residuals_and_jacobian(f, R, C, pp, x, X, jacobian=jac)
-        e = n[:, 0] * r[0::2] + n[:, 1] * r[1::2]
-        Je = None if J is None else n[:, 0:1] * J[0::2] + n[:, 1:2] * J[1::2]
+        e, Je, depth = line_residuals_and_jacobian(f, R, C, pp, x, X, n, jacobian=jac)
         if Je is not None and fix_centre:
             Je = Je[:, :4]
         return e, Je, depth

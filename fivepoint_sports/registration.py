@@ -475,16 +475,17 @@ def score_hypotheses(Hs: np.ndarray, evidence: LineEvidence, model: ModelLines,
     # court at its size
     cap = MAX_SAMPLE_PX * model.thinning
     gain = line_gain(evidence) if gain is None else gain
-    Xh, Xt = Xh.astype(np.float32), Xt.astype(np.float32)
+    Xh, Xt = Xh.T.astype(np.float32), Xt.T.astype(np.float32)
     for s in range(0, len(Hs), chunk):
-        Ht = Hs[s:s + chunk].transpose(0, 2, 1).astype(np.float32)
-        P = Xh @ Ht  # (K, S, 3)
-        Q = Xt @ Ht
+        # the rows of all K homographies times the samples: one matrix product, (K, 3, S)
+        Hk = Hs[s:s + chunk].astype(np.float32).reshape(-1, 3)
+        P = (Hk @ Xh).reshape(-1, 3, Xh.shape[1])
+        Q = (Hk @ Xt).reshape(P.shape)
         with np.errstate(all="ignore"):
-            u = P[..., 0] / P[..., 2]
-            v = P[..., 1] / P[..., 2]
-            length = np.hypot(Q[..., 0] / Q[..., 2] - u, Q[..., 1] / Q[..., 2] - v)
-            inside = (P[..., 2] > 0) & (Q[..., 2] > 0) & (u >= 0) & (u <= w - 1) & \
+            u = P[:, 0] / P[:, 2]
+            v = P[:, 1] / P[:, 2]
+            length = np.hypot(Q[:, 0] / Q[:, 2] - u, Q[:, 1] / Q[:, 2] - v)
+            inside = (P[:, 2] > 0) & (Q[:, 2] > 0) & (u >= 0) & (u <= w - 1) & \
                 (v >= 0) & (v <= h - 1)
             length = np.where(inside, np.minimum(length, cap), 0.0)
             index = np.where(inside, v.astype(np.int32) * w + u.astype(np.int32), 0)
