@@ -742,6 +742,20 @@ def _conic_from_params(params: tuple) -> np.ndarray:
     return conic
 
 
+def _in_box(params: tuple, pts: np.ndarray, margin: float) -> np.ndarray:
+    """Indices of the points (N, 2), sorted by row as ``np.nonzero`` gives them, within
+    ``margin`` px of the ellipse's bounding box: none farther lies near the ellipse, and the
+    test on the few inside is what a refit costs."""
+    (cx, cy), (a2, b2), angle = params
+    t = math.radians(angle)
+    c, s = math.cos(t), math.sin(t)
+    half_x = 0.5 * math.hypot(a2 * c, b2 * s) + margin
+    half_y = 0.5 * math.hypot(a2 * s, b2 * c) + margin
+    lo, hi = np.searchsorted(pts[:, 1], [cy - half_y, cy + half_y], side="left")
+    rows = np.arange(lo, hi)
+    return rows[np.abs(pts[rows, 0] - cx) <= half_x]
+
+
 def _arc_coverage(params: tuple, pts: np.ndarray, bins: int = 16) -> float:
     """Fraction of the ellipse's parametric angle (in ``bins`` sectors) that ``pts`` cover:
     a court circle's pixels run round it, pixels along straight edges that a thin ellipse
@@ -762,11 +776,24 @@ def _on_conic(conic: np.ndarray, pts: np.ndarray, normals: np.ndarray, tol_px: f
     ``tol_px`` of it (first-order distance) and running along it (the ridge normal within
     :data:`ELLIPSE_MAX_NORMAL_DEG` of the conic's), so that lines crossing it and texture near
     it do not count."""
-    Cx = pts @ conic[..., :2, :] + conic[..., 2:, :]  # (N, 3), or (K, N, 3) for K conics
-    alg = np.abs(Cx[..., 0] * pts[:, 0] + Cx[..., 1] * pts[:, 1] + Cx[..., 2])
-    grad = 2.0 * np.maximum(np.hypot(Cx[..., 0], Cx[..., 1]), 1e-12)
-    cos = np.abs(Cx[..., 0] * normals[:, 0] + Cx[..., 1] * normals[:, 1]) * 2.0 / grad
-    return (alg <= tol_px * grad) & (cos >= math.cos(math.radians(ELLIPSE_MAX_NORMAL_DEG)))
+    x, y = pts[:, 0], pts[:, 1]
+    c = conic[..., None]  # (3, 3, 1), or (K, 3, 3, 1): one row of points per conic
+    gx = c[..., 0, 0, :] * x + c[..., 0, 1, :] * y + c[..., 0, 2, :]  # (C x)_0, (C x)_1
+    gy = c[..., 1, 0, :] * x + c[..., 1, 1, :] * y + c[..., 1, 2, :]
+    alg = np.abs(gx * x + gy * y + (c[..., 2, 0, :] * x + c[..., 2, 1, :] * y
+                                    + c[..., 2, 2, :]))
+    grad = np.maximum(np.hypot(gx, gy), 1e-12)  # half the gradient
+    along = np.abs(gx * normals[:, 0] + gy * normals[:, 1])
+    return (alg <= 2.0 * tol_px * grad) & \
+        (along >= math.cos(math.radians(ELLIPSE_MAX_NORMAL_DEG)) * grad)
+
+
+def _null_vectors(rows: np.ndarray) -> np.ndarray:
+    """The null vector (T, 6) of each of T (5, 6) matrices, by cofactors: the conic through 5
+    points, with no SVD per sample (zero for a sample whose points fix no single conic)."""
+    keep = [np.delete(np.arange(6), j) for j in range(6)]
+    dets = np.stack([np.linalg.det(rows[:, :, k]) for k in keep], axis=-1)
+    return dets * np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
 
 
 def _consensus_ellipse(pts: np.ndarray, normals: np.ndarray, tol_px: float,
@@ -784,7 +811,7 @@ def _consensus_ellipse(pts: np.ndarray, normals: np.ndarray, tol_px: float,
     pick = rng.integers(0, len(q), (trials, 5))  # a repeated pixel only wastes its sample
     x, y = q[pick, 0], q[pick, 1]  # (T, 5)
     rows = np.stack([x * x, x * y, y * y, x, y, np.ones_like(x)], axis=-1)
-    a, b, c, d, e, f = np.moveaxis(np.linalg.svd(rows)[2][:, -1], -1, 0)
+    a, b, c, d, e, f = _null_vectors(rows).T
     ellipse = b * b - 4 * a * c < 0
     if not ellipse.any():
         return None
@@ -874,19 +901,21 @@ def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float
     best, best_count = None, 0
     for k in np.argsort(-wide)[:ELLIPSE_REFIT_KEEP]:
         params = fits[k]
-        near = np.zeros(len(pts), bool)
+        near = np.zeros(0, int)
         # refit to the pixels on it, gathering from farther first (an arc's fit is rough)
         schedule = ELLIPSE_REFIT_TOLS + (1.0,)
         for i, scale in enumerate(schedule):
             if not plausible_ellipse(params):
                 break
-            near = _on_conic(_conic_from_params(params), pts, normals, scale * tol_px)
-            if near.sum() < 5 or i == len(schedule) - 1:
+            box = _in_box(params, pts, 3.0 * scale * tol_px + 2.0)
+            near = box[_on_conic(_conic_from_params(params), pts[box], normals[box],
+                                 scale * tol_px)]
+            if len(near) < 5 or i == len(schedule) - 1:
                 break
             params = cv2.fitEllipse(pts[near].astype(np.float32))
         if not plausible_ellipse(params):
             continue
-        count = int(near.sum())
+        count = len(near)
         if count > best_count and count >= 80 and \
                 _arc_coverage(params, pts[near]) >= ELLIPSE_MIN_COVERAGE:
             best, best_count = params, count
