@@ -16,6 +16,7 @@ from fivepoint_sports.detection import (
     detect_ellipse,
     detect_lines,
     group_by_direction,
+    grown_convex,
     line_evidence,
     painted_lines,
     ridge_strength,
@@ -94,6 +95,20 @@ def test_grey_surface_mask_picks_the_court_not_the_crowd(seed: int) -> None:
     mask = surface_mask(np.clip(img, 0, 255).astype(np.uint8))
     assert mask[195:335, 85:555].mean() > 0.98  # the court
     assert mask[:120].mean() < 0.05 and mask[400:].mean() < 0.05  # neither crowd
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(0, 2**32 - 1), st.integers(3, 12), st.integers(1, 30))
+def test_grown_convex_is_the_dilation(seed: int, corners: int, margin: int) -> None:
+    # the surface mask's margin: exactly cv2.dilate by the elliptic element, polygons reaching
+    # past the frame included
+    rng = np.random.default_rng(seed)
+    h, w = 90, 160
+    pts = rng.integers([-40, -40], [w + 40, h + 40], (corners, 2)).astype(np.int32)
+    mask = np.zeros((h, w), np.uint8)
+    cv2.fillConvexPoly(mask, cv2.convexHull(pts), 1)
+    disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * margin + 1,) * 2)
+    np.testing.assert_array_equal(grown_convex(mask, margin), cv2.dilate(mask, disc) > 0)
 
 
 def test_surface_mask_of_the_next_colours() -> None:
