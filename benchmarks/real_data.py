@@ -28,7 +28,9 @@ What it measures (one table; every figure printed beside its target)
   calibration they move was decided on a knife's edge, and the spread is an honest error bar on
   the WC14 figures (``--skip wc14-stability`` leaves it out: three more WC14 runs).
 * **Time per frame** of ``calibrate_image`` (wall clock around the call), median and 90th
-  percentile, per dataset.
+  percentile, per dataset, on one thread: ``OMP_NUM_THREADS``, ``OPENBLAS_NUM_THREADS``,
+  ``MKL_NUM_THREADS`` and ``OPENCV_FOR_THREADS_NUM`` are set to 1 before numpy is imported and
+  ``cv2.setNumThreads(1)`` (the target is for one core).
 
 A frame whose calibration raises is counted as failed, with the exception type in its row.
 ``--out DIR`` writes every frame's figures to ``DIR/real_data_frames.csv`` (flushed row by row).
@@ -57,31 +59,40 @@ are skipped with a note.  Frames are read from there and never copied.
 
 from __future__ import annotations
 
-import argparse
-import csv
-import inspect
-import itertools
-import json
-import math
-import platform
-import re
-import sys
-import tempfile
-import time
-import traceback
-from collections.abc import Callable, Iterator
-from dataclasses import dataclass, field
-from pathlib import Path
-from typing import Any
+import os
 
-import cv2
-import numpy as np
+for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
+             "OPENCV_FOR_THREADS_NUM"):
+    os.environ[_var] = "1"
 
-from fivepoint_sports.calibration import camera_from_homography
-from fivepoint_sports.camera import Camera
-from fivepoint_sports.courts import Court, load_court
-from fivepoint_sports.errors import DegenerateConfigurationError
-from fivepoint_sports.evaluation import (
+import argparse  # noqa: E402
+import csv  # noqa: E402
+import inspect  # noqa: E402
+import itertools  # noqa: E402
+import json  # noqa: E402
+import math  # noqa: E402
+import platform  # noqa: E402
+import re  # noqa: E402
+import sys  # noqa: E402
+import tempfile  # noqa: E402
+import time  # noqa: E402
+import traceback  # noqa: E402
+from collections.abc import Callable, Iterator  # noqa: E402
+from dataclasses import dataclass, field  # noqa: E402
+from pathlib import Path  # noqa: E402
+from typing import Any  # noqa: E402
+
+import cv2  # noqa: E402
+
+cv2.setNumThreads(1)
+
+import numpy as np  # noqa: E402
+
+from fivepoint_sports.calibration import camera_from_homography  # noqa: E402
+from fivepoint_sports.camera import Camera  # noqa: E402
+from fivepoint_sports.courts import Court, load_court  # noqa: E402
+from fivepoint_sports.errors import DegenerateConfigurationError  # noqa: E402
+from fivepoint_sports.evaluation import (  # noqa: E402
     WC14_TEMPLATE_M,
     back_project_pixels,
     camera_errors,
@@ -93,8 +104,8 @@ from fivepoint_sports.evaluation import (
     shift_homography,
     summarise,
 )
-from fivepoint_sports.export import camera_from_row, read_camera_csv
-from fivepoint_sports.geometry import homography_dlt
+from fivepoint_sports.export import camera_from_row, read_camera_csv  # noqa: E402
+from fivepoint_sports.geometry import homography_dlt  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 DATA = REPO / ".." / "shared" / "data"
