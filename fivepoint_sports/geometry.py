@@ -130,7 +130,7 @@ def homographies_from_four(X: np.ndarray, x: np.ndarray, pairs: tuple[np.ndarray
         return M * lam[:, None, :]
 
     iX, ix = pairs if pairs is not None else (slice(None), slice(None))
-    H = np.einsum("kij,kjl->kil", basis(x)[ix], _adjugate(basis(X))[iX])
+    H = basis(x)[ix] @ _adjugate(basis(X))[iX]
     first = X[iX, 0]
     with np.errstate(invalid="ignore", divide="ignore"):
         H /= np.sqrt(np.einsum("kij,kij->k", H, H))[:, None, None]
