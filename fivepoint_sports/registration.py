@@ -367,43 +367,52 @@ def plausible(Hs: np.ndarray, principal_point: np.ndarray, image_size: tuple[int
     """
     w, h = image_size
     scale = float(max(principal_point.max(), 1.0))
-    # B = T Hs with T the image normalisation (translate by the principal point, scale)
-    B = np.empty_like(Hs)
-    B[:, 0] = (Hs[:, 0] - principal_point[0] * Hs[:, 2]) / scale
-    B[:, 1] = (Hs[:, 1] - principal_point[1] * Hs[:, 2]) / scale
-    B[:, 2] = Hs[:, 2]
-    B /= np.sqrt(np.einsum("kij,kij->k", B, B))[:, None, None]
-    b1, b2, b3 = B[:, :, 0], B[:, :, 1], B[:, :, 2]
-    a1 = b1[:, 0] * b2[:, 0] + b1[:, 1] * b2[:, 1]
-    c1 = b1[:, 2] * b2[:, 2]
-    a2 = b1[:, 0] ** 2 + b1[:, 1] ** 2 - b2[:, 0] ** 2 - b2[:, 1] ** 2
-    c2 = b1[:, 2] ** 2 - b2[:, 2] ** 2
+    ok = np.zeros(len(Hs), bool)
+    # B = T Hs with T the image normalisation (translate by the principal point, scale), as
+    # nine contiguous (K,) arrays B[i][j]; the camera centre only for those with a focal length
+    H = np.ascontiguousarray(np.moveaxis(Hs, 0, -1))  # (3, 3, K)
+    B = np.empty_like(H)
+    B[0] = (H[0] - principal_point[0] * H[2]) / scale
+    B[1] = (H[1] - principal_point[1] * H[2]) / scale
+    B[2] = H[2]
+    B /= np.sqrt(np.sum(B * B, axis=(0, 1)))
+    (b10, b20, b30), (b11, b21, b31), (b12, b22, b32) = B
+    a1 = b10 * b20 + b11 * b21
+    c1 = b12 * b22
+    a2 = b10 ** 2 + b11 ** 2 - b20 ** 2 - b21 ** 2
+    c2 = b12 ** 2 - b22 ** 2
     with np.errstate(all="ignore"):
         inv_f2 = -(a1 * c1 + a2 * c2) / (a1 * a1 + a2 * a2)
         resid = np.hypot(a1 * inv_f2 + c1, a2 * inv_f2 + c2)
         size = np.hypot(np.hypot(a1 * inv_f2, c1), np.hypot(a2 * inv_f2, c2))
         f = 1.0 / np.sqrt(inv_f2)  # normalised units
         focal_px = f * scale
-        ok = (inv_f2 > 0) & (resid <= consistency * size)
-        ok &= (focal_px >= FOCAL_RANGE[0] * w) & (focal_px <= FOCAL_RANGE[1] * w)
-        ok &= _det3(Hs) < 0  # a camera above the court sees it mirrored (y down)
+        good = (inv_f2 > 0) & (resid <= consistency * size) & np.isfinite(f)
+        good &= (focal_px >= FOCAL_RANGE[0] * w) & (focal_px <= FOCAL_RANGE[1] * w)
+        good &= _det3(Hs) < 0  # a camera above the court sees it mirrored (y down)
+        k = np.flatnonzero(good)
+        b1 = B[:, 0, k]
+        b2 = B[:, 1, k]
+        b3 = B[:, 2, k]
+        f = f[k]
         # camera centre: t = K^-1 b3 / |K^-1 b1|, C = -R^T t; its height is -r3 . t
-        r1 = np.stack([b1[:, 0] / f, b1[:, 1] / f, b1[:, 2]], -1)
-        r2 = np.stack([b2[:, 0] / f, b2[:, 1] / f, b2[:, 2]], -1)
+        r1 = np.stack([b1[0] / f, b1[1] / f, b1[2]], -1)
+        r2 = np.stack([b2[0] / f, b2[1] / f, b2[2]], -1)
         lam = 0.5 * (np.linalg.norm(r1, axis=1) + np.linalg.norm(r2, axis=1))
         r1, r2 = r1 / lam[:, None], r2 / lam[:, None]
-        t = np.stack([b3[:, 0] / f, b3[:, 1] / f, b3[:, 2]], -1) / lam[:, None]
+        t = np.stack([b3[0] / f, b3[1] / f, b3[2]], -1) / lam[:, None]
         r3 = np.cross(r1, r2)
         height = -np.sum(r3 * t, axis=1)
         ground = -(r1 * t).sum(axis=1), -(r2 * t).sum(axis=1)
         dist = np.hypot(*ground)
-        ok &= (t[:, 2] > 0) & (height >= HEIGHT_RANGE[0]) & (height <= HEIGHT_RANGE[1])
-        ok &= dist <= MAX_DISTANCE * max(court.length, court.width)
+        seen = (t[:, 2] > 0) & (height >= HEIGHT_RANGE[0]) & (height <= HEIGHT_RANGE[1])
+        seen &= dist <= MAX_DISTANCE * max(court.length, court.width)
         # a broadcast camera looks down at the court with a nearly level horizon:
         # world up in camera axes is r3 = (sin p sin r, -sin p cos r, -cos p)
         roll = np.degrees(np.arctan2(r3[:, 0], -r3[:, 1]))
-        ok &= (np.abs(roll) <= MAX_ROLL_DEG) & (r3[:, 2] < 0)
-    return ok & np.isfinite(f)
+        seen &= (np.abs(roll) <= MAX_ROLL_DEG) & (r3[:, 2] < 0)
+    ok[k[seen]] = True
+    return ok
 
 
 def surface_agreement(Hs: np.ndarray, evidence: LineEvidence, court: Court,
@@ -422,11 +431,13 @@ def surface_agreement(Hs: np.ndarray, evidence: LineEvidence, court: Court,
     half = np.array([court.length / 2 + margin, court.width / 2 + margin])
     ph = np.column_stack([pts, np.ones(len(pts))])
     with np.errstate(all="ignore"):
-        G = ph @ np.linalg.inv(Hs).transpose(0, 2, 1)  # (K, S, 3)
+        # the rows of every inverse times the grid: one matrix product, (K, 3, S)
+        G = (np.linalg.inv(Hs).reshape(-1, 3) @ ph.T).reshape(len(Hs), 3, len(pts))
         # behind the camera: the ground point's w under H has the opposite sign
-        ahead = np.sum(Hs[:, None, 2, :] * G, axis=-1) * G[..., 2] > 0
-        xy = G[..., :2] / G[..., 2:]
-        inside = ahead & (np.abs(xy[..., 0]) <= half[0]) & (np.abs(xy[..., 1]) <= half[1])
+        w = Hs[:, 2, 0, None] * G[:, 0] + Hs[:, 2, 1, None] * G[:, 1] + Hs[:, 2, 2, None] * G[:, 2]
+        ahead = w * G[:, 2] > 0
+        inside = ahead & (np.abs(G[:, 0] / G[:, 2]) <= half[0]) & \
+            (np.abs(G[:, 1] / G[:, 2]) <= half[1])
     return inside.mean(axis=1)
 
 
@@ -447,10 +458,10 @@ def line_gain(evidence: LineEvidence) -> np.ndarray:
     """What a unit of projected court line earns at each pixel (flattened, float32): up to 1
     near a line pixel, less :data:`MISS_PENALTY` on the surface farther than twice
     :data:`MATCH_PX` from every one; one look-up per sample in :func:`score_hypotheses`."""
-    d = evidence.distance
-    gain = np.clip(1.0 - d / MATCH_PX, 0.0, 1.0) - MISS_PENALTY * ((d > 2 * MATCH_PX) &
-                                                                  evidence.field)
-    return gain.astype(np.float32).ravel()
+    d = evidence.distance.ravel()
+    gain = np.clip(1.0 - d / np.float32(MATCH_PX), 0.0, 1.0)
+    gain[(d > 2 * MATCH_PX) & evidence.field.ravel()] -= np.float32(MISS_PENALTY)
+    return gain.astype(np.float32, copy=False)
 
 
 def score_hypotheses(Hs: np.ndarray, evidence: LineEvidence, model: ModelLines,
