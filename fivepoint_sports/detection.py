@@ -226,7 +226,11 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
     mask = np.zeros((h, w), np.uint8)
     if not keep:
         return mask.astype(bool)
-    pts = np.argwhere(np.isin(labels, keep))[:, ::-1] * 4 + 2
+    region = np.isin(labels, keep)
+    rows = np.flatnonzero(region.any(axis=1))  # its hull is that of each row's two ends
+    ends = np.concatenate([region[rows].argmax(axis=1),
+                           region.shape[1] - 1 - region[rows, ::-1].argmax(axis=1)])
+    pts = np.column_stack([ends, np.concatenate([rows, rows])]) * 4 + 2
     hull = cv2.convexHull(pts.astype(np.int32))
     cv2.fillConvexPoly(mask, hull, 1)
     margin = max(3, int(SURFACE_MARGIN * math.hypot(h, w)))
@@ -326,8 +330,16 @@ def _ridge(gray: np.ndarray, scales: tuple[float, ...], slope_weight: float | No
         gxy = cv2.Sobel(g, cv2.CV_32F, 1, 1, ksize=3, scale=0.25)
         hessians.append((gxx, gyy, gxy))
         # l1,2 = t/2 -+ root: -l1 - |l2| is -t where l2 >= 0 and 2 root where l2 < 0
-        root = cv2.magnitude(0.5 * (gxx - gyy), gxy)
-        strength = np.maximum(np.minimum(-(gxx + gyy), 2.0 * root), 0.0) * np.float32(s * s)
+        # (in place: each full-frame temporary costs as much as the arithmetic)
+        half_diff = np.subtract(gxx, gyy)
+        half_diff *= 0.5
+        root = cv2.magnitude(half_diff, gxy)
+        root *= 2.0
+        strength = np.add(gxx, gyy)
+        np.negative(strength, out=strength)
+        np.minimum(strength, root, out=strength)
+        np.maximum(strength, 0.0, out=strength)
+        strength *= np.float32(s * s)
         if slope_weight:
             ex, ey = _minor_axis(gxx, gyy, gxy)
             gx = cv2.Sobel(g, cv2.CV_32F, 1, 0, ksize=3, scale=0.125)
@@ -336,9 +348,8 @@ def _ridge(gray: np.ndarray, scales: tuple[float, ...], slope_weight: float | No
         if i == 0:
             best = strength
             continue
-        better = strength > best
-        which[better] = i
-        best = np.maximum(best, strength)
+        which[strength > best] = i
+        np.maximum(best, strength, out=best)
     return best, which, hessians
 
 
@@ -390,12 +401,11 @@ def darker_on_both_sides(gray: np.ndarray, ys: np.ndarray, xs: np.ndarray, norma
     return ok
 
 
-def _non_max_suppression(strength: np.ndarray, normal: np.ndarray,
-                         candidates: np.ndarray) -> np.ndarray:
-    """The candidate pixels whose strength is a maximum across the ridge (the normal quantised
-    to 4 ways), as a mask."""
+def _non_max_suppression(strength: np.ndarray, normal: np.ndarray, ys: np.ndarray,
+                         xs: np.ndarray) -> np.ndarray:
+    """The candidate pixels (ys, xs) whose strength is a maximum across the ridge (the normal
+    quantised to 4 ways), as a mask."""
     h, w = strength.shape
-    ys, xs = np.nonzero(candidates)
     n = normal[ys, xs]
     angle = np.mod(np.arctan2(n[:, 1], n[:, 0]), np.pi)
     sector = np.round(angle / (np.pi / 4)).astype(np.int64) % 4
@@ -430,8 +440,9 @@ def line_evidence(image: np.ndarray, court: Court | None = None,
         threshold = math.inf
     candidates = (strength > threshold) & field_mask
     # normals only where a line pixel may be: computing them everywhere costs more than the ridge
-    normal = _normals_at(which, hessians, *np.nonzero(candidates), gray.shape)
-    pixels = _non_max_suppression(strength, normal, candidates)
+    ys, xs = np.nonzero(candidates)
+    normal = _normals_at(which, hessians, ys, xs, gray.shape)
+    pixels = _non_max_suppression(strength, normal, ys, xs)
     if side_contrast is not None:
         ys, xs = np.nonzero(pixels)
         smooth = cv2.GaussianBlur(gray, (0, 0), 1.0)
