@@ -761,13 +761,18 @@ def unexplained_support(camera: Camera, polylines: list[np.ndarray], pixels: np.
     corner of the court only leaves the circle."""
     h, w = shape
     drawn = np.zeros((h, w), np.uint8)
-    for poly in polylines:
-        uv = camera.project(poly)
-        ok = np.isfinite(uv).all(axis=1) & (np.abs(uv) < 4 * max(h, w)).all(axis=1)
-        for run in np.split(uv, np.flatnonzero(~ok)):
-            run = run[np.isfinite(run).all(axis=1)]
-            if len(run) >= 2:
-                cv2.polylines(drawn, [np.round(run).astype(np.int32)], False, 1, 9)
+    uv = camera.project(np.concatenate(polylines))
+    finite = np.isfinite(uv).all(axis=1)
+    ok = finite & (np.abs(uv) < 4 * max(h, w)).all(axis=1)
+    # a run of each polyline starts at its first point and at each point not ok (far or
+    # behind the camera; the far ones are drawn, as the start of the next run)
+    starts = ~ok
+    starts[np.cumsum([0] + [len(p) for p in polylines[:-1]])] = True
+    run = np.cumsum(starts)[finite]
+    uv = np.round(np.clip(uv[finite], -2.0**30, 2.0**30)).astype(np.int32)  # int32-safe
+    runs = [r for r in np.split(uv, np.flatnonzero(np.diff(run)) + 1) if len(r) >= 2]
+    if runs:
+        cv2.polylines(drawn, runs, False, 1, 9)
     return float(np.sum(drawn[pixels[:, 1], pixels[:, 0]] == 0))
 
 
