@@ -518,24 +518,53 @@ def _contiguous_run(t: np.ndarray, seed_lo: float, seed_hi: float, max_gap: floa
     return keep
 
 
+#: the pixel grid orders :func:`detect_lines` can scan in (``look``): as given, half-turned,
+#: transposed
+LOOKS = ("as given", "half-turned", "transposed")
+
+
+def hough_segments(pixels: np.ndarray, min_len: float, look: int = 0) -> np.ndarray:
+    """(N, 4) segments x0, y0, x1, y1 of ``cv2.HoughLinesP`` on a pixel mask, with the grid
+    scanned in the order :data:`LOOKS` ``[look]`` names and the segments mapped back.
+
+    The probabilistic transform draws pixels in an order fixed by its own seed and takes, from
+    each, the line its votes peak in: among clutter that can be another line's, and a change
+    of a few pixels that no viewer sees can lose a court line. The same pixels scanned in
+    another order are another draw."""
+    h, w = pixels.shape
+    binary = pixels.astype(np.uint8) * 255
+    if look == 1:
+        binary = np.ascontiguousarray(binary[::-1, ::-1])
+    elif look == 2:
+        binary = np.ascontiguousarray(binary.T)
+    segs = cv2.HoughLinesP(binary, 1, np.pi / 360, threshold=int(0.6 * min_len),
+                           minLineLength=int(min_len), maxLineGap=5)
+    if segs is None:
+        return np.zeros((0, 4))
+    segs = segs.reshape(-1, 4).astype(np.float64)
+    if look == 1:
+        segs = np.array([w - 1, h - 1, w - 1, h - 1]) - segs
+    elif look == 2:
+        segs = segs[:, [1, 0, 3, 2]]
+    return segs
+
+
 def detect_lines(evidence: LineEvidence, max_lines: int = 24,
-                 min_density: float = 0.35) -> list[ImageLine]:
+                 min_density: float = 0.35, look: int = 0) -> list[ImageLine]:
     """Straight lines of the line pixels, strongest first.
 
-    Hough segments are merged when their lines nearly coincide; each merged line is refitted by
+    Hough segments (:func:`hough_segments`, scanned as :data:`LOOKS` ``[look]`` says) are merged
+    when their lines nearly coincide; each merged line is refitted by
     total least squares to the line pixels within :data:`SUPPORT_PX` of it whose ridge normal
     agrees with its own and that run on contiguously (gaps up to 2 % of the diagonal) from the
     segments, and kept if those pixels cover at least ``min_density`` of its length.
     """
     h, w = evidence.shape
     diag = math.hypot(h, w)
-    binary = evidence.pixels.astype(np.uint8) * 255
     min_len = MIN_SEGMENT_FRAC * diag
-    segs = cv2.HoughLinesP(binary, 1, np.pi / 360, threshold=int(0.6 * min_len),
-                           minLineLength=int(min_len), maxLineGap=5)
-    if segs is None:
+    segs = hough_segments(evidence.pixels, min_len, look)
+    if not len(segs):
         return []
-    segs = segs.reshape(-1, 4).astype(np.float64)
     p, q = segs[:, :2], segs[:, 2:]
     d = q - p
     length = np.linalg.norm(d, axis=1)

@@ -4,10 +4,11 @@ off-plane reference point, and Chen's five-point solve over all the points found
 ``calibrate_image`` runs, in order: line pixels and lines (:mod:`.detection`) on the playing
 surface of the frame's most common colour (when that gives no court, of the next colours), the
 court model's registration and its sub-pixel refinement against the line pixels
-(:mod:`.registration`), the keypoints the image confirms, the off-plane points measured where
-the ground calibration predicts them (:mod:`.posts`), and, when one is found, the five-point
-solve and a joint refinement over the line samples and the points. Its result says how it went
-(``status``) and which method gave the camera (``method``).
+(:mod:`.registration`; when no surface fits, the first is looked at again: :data:`MAX_LOOKS`),
+the keypoints the image confirms, the off-plane points measured where the ground calibration
+predicts them (:mod:`.posts`), and, when one is found, the five-point solve and a joint
+refinement over the line samples and the points. Its result says how it went (``status``) and
+which method gave the camera (``method``).
 """
 
 from __future__ import annotations
@@ -60,6 +61,12 @@ SURFACE_CANDIDATES = 4
 MIN_MATCHED_FRACTION = 0.55
 #: and at least this many did
 MIN_MATCHED = 40
+#: line detections tried before a frame is given up: when no surface fits with the first, the
+#: most common surface is looked at again with the pixel grid scanned in another order
+#: (:data:`detection.LOOKS`; the detector's random draw can lose a court line among clutter).
+#: On the 560 frames of WC14 and its seven perturbed versions, the second and third looks fit
+#: 10 of the 11 frames the first left unfitted (IoU_part 0.85-0.97 each); frame 172 none fits
+MAX_LOOKS = 3
 #: a keypoint is confirmed by matched samples of two of its lines within this radius (px)
 CONFIRM_RADIUS_PX = 20.0
 #: candidates scoring within this share of the best are told apart by the court's objects
@@ -181,8 +188,9 @@ def _calibrate(image: np.ndarray, court: Court, principal_point: Any, model: Mod
         else np.asarray(principal_point, dtype=float)
     model = model or model_lines(court)
     ridge = frame_ridge(image)  # the same for every surface
-    result = _calibrate_surface(image, line_evidence(image, court, ridge=ridge), court, pp,
-                                model, find_reference, keep_debug)
+    first_evidence = line_evidence(image, court, ridge=ridge)
+    result = _calibrate_surface(image, first_evidence, court, pp, model, find_reference,
+                                keep_debug)
     if not result.ok:
         # the most common smooth colour need not be the court's (a hall floor in front of a side
         # camera): the next ones, and the fit that the image confirms best
@@ -197,15 +205,23 @@ def _calibrate(image: np.ndarray, court: Court, principal_point: Any, model: Mod
                 fits.append(fit)
         if fits:
             result = max(fits, key=lambda fit: fit.matched_fraction)
+    for look in range(1, MAX_LOOKS if result.status == "no_fit" else 1):
+        fit = _calibrate_surface(image, first_evidence, court, pp, model, find_reference,
+                                 keep_debug, look)
+        if fit.ok:
+            result = fit
+            break
     result.time_s = time.perf_counter() - t0
     return result
 
 
 def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, pp: np.ndarray,
-                       model: ModelLines, find_reference: bool, keep_debug: bool) -> FrameResult:
-    """:func:`calibrate_image` on the line evidence of one playing-surface colour."""
+                       model: ModelLines, find_reference: bool, keep_debug: bool, look: int = 0
+                       ) -> FrameResult:
+    """:func:`calibrate_image` on the line evidence of one playing-surface colour, with the
+    lines :func:`detect_lines` finds with ``look``."""
     h, w = image.shape[:2]
-    debug: dict[str, Any] = {"evidence": evidence} if keep_debug else {}
+    debug: dict[str, Any] = {"evidence": evidence, "look": look} if keep_debug else {}
 
     def done(result: FrameResult) -> FrameResult:
         result.debug = debug
@@ -213,7 +229,7 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
 
     if evidence.pixels.sum() < 50:
         return done(FrameResult("no_court"))
-    lines = detect_lines(evidence)
+    lines = detect_lines(evidence, look=look)
     families = group_by_direction(painted_lines(lines, image), image_diagonal=math.hypot(h, w))
     if keep_debug:
         debug["lines"] = lines

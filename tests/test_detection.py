@@ -11,12 +11,14 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fivepoint_sports.detection import (
+    LOOKS,
     ImageLine,
     bending,
     detect_ellipse,
     detect_lines,
     group_by_direction,
     grown_convex,
+    hough_segments,
     line_evidence,
     painted_lines,
     ridge_strength,
@@ -109,6 +111,29 @@ def test_grown_convex_is_the_dilation(seed: int, corners: int, margin: int) -> N
     cv2.fillConvexPoly(mask, cv2.convexHull(pts), 1)
     disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * margin + 1,) * 2)
     np.testing.assert_array_equal(grown_convex(mask, margin), cv2.dilate(mask, disc) > 0)
+
+
+@pytest.mark.parametrize("look", range(len(LOOKS)))
+def test_hough_segments_of_every_look_lie_on_the_lines(look: int) -> None:
+    # the grid scanned half-turned or transposed, the segments mapped back to the frame
+    h, w = 360, 640
+    ends = [((40, 300), (600, 250)), ((100, 40), (160, 330)), ((620, 20), (380, 340))]
+    pixels = np.zeros((h, w), np.uint8)
+    for p, q in ends:
+        cv2.line(pixels, p, q, 1, 1)
+    segs = hough_segments(pixels.astype(bool), 60.0, look)
+    assert len(segs) >= 3
+    found = set()
+    for x0, y0, x1, y1 in segs:
+        dist = []
+        for (px, py), (qx, qy) in ends:
+            d = np.array([qx - px, qy - py], float)
+            n = np.array([-d[1], d[0]]) / np.linalg.norm(d)
+            dist.append(max(abs(n @ (np.array([x0, y0]) - (px, py))),
+                            abs(n @ (np.array([x1, y1]) - (px, py)))))
+        assert min(dist) <= 1.5
+        found.add(int(np.argmin(dist)))
+    assert found == {0, 1, 2}
 
 
 def test_surface_mask_of_the_next_colours() -> None:

@@ -141,3 +141,33 @@ def test_every_candidate_camera_explains_its_own_matches(sport: str) -> None:
         assert np.abs(off).max() <= 3.0 + 1e-6
         # and the reported frame is the one CONVENTIONS.md fixes
         assert canonical_camera(reg.camera, court) is reg.camera
+
+
+def test_a_frame_that_fits_no_court_is_looked_at_again(monkeypatch) -> None:
+    # the first look's registration finds nothing (as when the line detector's draw lost a court
+    # line): the second look, the pixel grid scanned half-turned, gives the camera
+    import fivepoint_sports.pipeline as pipeline
+
+    court, truth = load_court("soccer"), SCENES["soccer"]
+    img = draw_frame(court, truth, surface=SURFACES["soccer"], seed=1, occluders=6)
+    looks = []
+    detect, register = pipeline.detect_lines, pipeline.register_court
+
+    def detect_lines(evidence, **kw):
+        looks.append(kw.get("look", 0))
+        return detect(evidence, **kw)
+
+    def register_court(*args, **kw):
+        return [] if len(looks) == 1 else register(*args, **kw)
+
+    monkeypatch.setattr(pipeline, "detect_lines", detect_lines)
+    monkeypatch.setattr(pipeline, "register_court", register_court)
+    result = calibrate_image(img, court, keep_debug=True)
+    assert result.ok and result.debug["look"] == 1
+    assert looks[0] == 0 and looks[-1] == 1  # the other surfaces (first look) came between
+    df, dc, dr = _errors(result.camera, truth)
+    assert df < 0.01 and dr < 0.2 and dc < 0.02 * np.linalg.norm(truth.centre)
+    # without another look the frame stays unfitted
+    looks.clear()
+    monkeypatch.setattr(pipeline, "MAX_LOOKS", 1)
+    assert calibrate_image(img, court).status == "no_fit" and set(looks) == {0}
