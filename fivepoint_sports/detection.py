@@ -238,8 +238,10 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
 
 
 def grown_convex(mask: np.ndarray, margin: int) -> np.ndarray:
-    """``cv2.dilate`` of a filled convex polygon (uint8 mask, one run of pixels per row) by the
-    elliptic structuring element of radius ``margin``, as a bool mask, for a fifth of the cost
+    """``cv2.dilate`` of a filled convex polygon inside the frame (uint8 mask, one run of pixels
+    per row; ``cv2.fillConvexPoly`` can leave two in a row of a polygon it clips at the frame's
+    edge) by the elliptic structuring element of radius ``margin``, as a bool mask, for a fifth of
+    the cost
     (2 ms, not 11, for a 1280 x 720 surface): each row of the result runs from the farthest
     left to the farthest right of the mask's rows around it, each widened by the element's half
     width at that row offset."""
@@ -531,6 +533,8 @@ def hough_segments(pixels: np.ndarray, min_len: float, look: int = 0) -> np.ndar
     each, the line its votes peak in: among clutter that can be another line's, and a change
     of a few pixels that no viewer sees can lose a court line. The same pixels scanned in
     another order are another draw."""
+    if look not in range(len(LOOKS)):
+        raise ValueError(f"`look` must be 0..{len(LOOKS) - 1} ({', '.join(LOOKS)}), got {look}")
     h, w = pixels.shape
     binary = pixels.astype(np.uint8) * 255
     if look == 1:
@@ -851,10 +855,16 @@ def _on_conic(conic: np.ndarray, pts: np.ndarray, normals: np.ndarray, tol_px: f
 
 def _null_vectors(rows: np.ndarray) -> np.ndarray:
     """The null vector (T, 6) of each of T (5, 6) matrices, by cofactors: the conic through 5
-    points, with no SVD per sample (zero for a sample whose points fix no single conic)."""
+    points, with no SVD per sample. A sample whose points fix no single conic (a repeated pixel,
+    four on a line) gives rounding noise: its row is set to zero, which no test takes for an
+    ellipse (the SVD gave an arbitrary conic through them)."""
     keep = [np.delete(np.arange(6), j) for j in range(6)]
     dets = np.stack([np.linalg.det(rows[:, :, k]) for k in keep], axis=-1)
-    return dets * np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
+    dets *= np.array([1.0, -1.0, 1.0, -1.0, 1.0, -1.0])
+    # the points are normalised to the arc's extent: cofactors this small come from points that
+    # fix no conic, or from five bunched within a few percent of the arc (whose conic is noise)
+    dets[np.max(np.abs(dets), axis=1) < 1e-12] = 0.0
+    return dets
 
 
 def _consensus_ellipse(pts: np.ndarray, normals: np.ndarray, tol_px: float,

@@ -25,6 +25,7 @@ from .calibration import calibrate_points
 from .camera import Camera
 from .courts import Court
 from .detection import (
+    LOOKS,
     LineEvidence,
     detect_ellipse,
     detect_lines,
@@ -64,8 +65,8 @@ MIN_MATCHED = 40
 #: line detections tried before a frame is given up: when no surface fits with the first, the
 #: most common surface is looked at again with the pixel grid scanned in another order
 #: (:data:`detection.LOOKS`; the detector's random draw can lose a court line among clutter).
-#: On the 560 frames of WC14 and its seven perturbed versions, the second and third looks fit
-#: 10 of the 11 frames the first left unfitted (IoU_part 0.85-0.97 each); frame 172 none fits
+#: On the 560 frames of WC14 and its seven perturbed versions, the first look left 19 unfitted,
+#: 8 of them frame 172; the second and third looks fit 9 of the other 11 (IoU_part 0.85-0.99)
 MAX_LOOKS = 3
 #: a keypoint is confirmed by matched samples of two of its lines within this radius (px)
 CONFIRM_RADIUS_PX = 20.0
@@ -205,7 +206,7 @@ def _calibrate(image: np.ndarray, court: Court, principal_point: Any, model: Mod
                 fits.append(fit)
         if fits:
             result = max(fits, key=lambda fit: fit.matched_fraction)
-    for look in range(1, MAX_LOOKS if result.status == "no_fit" else 1):
+    for look in range(1, min(MAX_LOOKS, len(LOOKS)) if result.status == "no_fit" else 1):
         fit = _calibrate_surface(image, first_evidence, court, pp, model, find_reference,
                                  keep_debug, look)
         if fit.ok:

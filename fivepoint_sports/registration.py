@@ -761,6 +761,9 @@ def unexplained_support(camera: Camera, polylines: list[np.ndarray], pixels: np.
     corner of the court only leaves the circle."""
     h, w = shape
     drawn = np.zeros((h, w), np.uint8)
+    polylines = [p for p in polylines if len(p)]
+    if not polylines:
+        return float(len(pixels))
     uv = camera.project(np.concatenate(polylines))
     finite = np.isfinite(uv).all(axis=1)
     ok = finite & (np.abs(uv) < 4 * max(h, w)).all(axis=1)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import cv2
@@ -102,38 +103,51 @@ def test_grey_surface_mask_picks_the_court_not_the_crowd(seed: int) -> None:
 @settings(max_examples=60, deadline=None)
 @given(st.integers(0, 2**32 - 1), st.integers(3, 12), st.integers(1, 30))
 def test_grown_convex_is_the_dilation(seed: int, corners: int, margin: int) -> None:
-    # the surface mask's margin: exactly cv2.dilate by the elliptic element, polygons reaching
-    # past the frame included
+    # the surface mask's margin: exactly cv2.dilate by the elliptic element, for polygons in
+    # the frame (as the surface's hull is) reaching its edges or not
     rng = np.random.default_rng(seed)
     h, w = 90, 160
-    pts = rng.integers([-40, -40], [w + 40, h + 40], (corners, 2)).astype(np.int32)
+    pts = np.clip(rng.integers([-40, -40], [w + 40, h + 40], (corners, 2)), 0,
+                  [w - 1, h - 1]).astype(np.int32)
     mask = np.zeros((h, w), np.uint8)
     cv2.fillConvexPoly(mask, cv2.convexHull(pts), 1)
     disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * margin + 1,) * 2)
     np.testing.assert_array_equal(grown_convex(mask, margin), cv2.dilate(mask, disc) > 0)
 
 
-@pytest.mark.parametrize("look", range(len(LOOKS)))
-def test_hough_segments_of_every_look_lie_on_the_lines(look: int) -> None:
-    # the grid scanned half-turned or transposed, the segments mapped back to the frame
+def test_hough_segments_of_every_look_end_on_the_lines() -> None:
+    # the grid scanned half-turned or transposed, the segments mapped back to the frame: each
+    # end on a pixel of its line (a flat line catches an error in y, steep ones one in x)
     h, w = 360, 640
     ends = [((40, 300), (600, 250)), ((100, 40), (160, 330)), ((620, 20), (380, 340))]
-    pixels = np.zeros((h, w), np.uint8)
+    masks = []
     for p, q in ends:
-        cv2.line(pixels, p, q, 1, 1)
-    segs = hough_segments(pixels.astype(bool), 60.0, look)
-    assert len(segs) >= 3
-    found = set()
-    for x0, y0, x1, y1 in segs:
-        dist = []
-        for (px, py), (qx, qy) in ends:
-            d = np.array([qx - px, qy - py], float)
-            n = np.array([-d[1], d[0]]) / np.linalg.norm(d)
-            dist.append(max(abs(n @ (np.array([x0, y0]) - (px, py))),
-                            abs(n @ (np.array([x1, y1]) - (px, py)))))
-        assert min(dist) <= 1.5
-        found.add(int(np.argmin(dist)))
-    assert found == {0, 1, 2}
+        m = np.zeros((h, w), np.uint8)
+        cv2.line(m, p, q, 1, 1)
+        masks.append(m.astype(bool))
+    pixels = np.any(masks, axis=0)
+    for look in range(len(LOOKS)):
+        segs = hough_segments(pixels, 60.0, look).astype(int)
+        assert len(segs) >= 3
+        on = [[bool(m[y0, x0] and m[y1, x1]) for m in masks] for x0, y0, x1, y1 in segs]
+        assert all(any(row) for row in on), look
+        assert set(np.flatnonzero(np.any(on, axis=0))) == {0, 1, 2}, look
+    with pytest.raises(ValueError, match="look"):
+        hough_segments(pixels, 60.0, len(LOOKS))
+
+
+def test_hough_segments_of_the_looks_are_other_draws() -> None:
+    # among clutter the scan order decides which segments the transform takes: each look is
+    # another draw, not the first one again
+    rng = np.random.default_rng(3)
+    pixels = rng.random((360, 640)) < 0.04
+    for p, q in (((40, 300), (600, 250)), ((100, 40), (160, 330))):
+        m = pixels.astype(np.uint8)
+        cv2.line(m, p, q, 1, 1)
+        pixels = m.astype(bool)
+    draws = [hough_segments(pixels, 40.0, look) for look in range(len(LOOKS))]
+    for a, b in itertools.combinations(draws, 2):
+        assert {tuple(s) for s in a} != {tuple(s) for s in b}
 
 
 def test_surface_mask_of_the_next_colours() -> None:

@@ -19,6 +19,7 @@ from fivepoint_sports.registration import (
     refine_camera_to_lines,
     ridge_floor,
     score_hypotheses,
+    unexplained_support,
 )
 
 
@@ -147,3 +148,20 @@ def test_a_poor_surface_agreement_lowers_every_score() -> None:
     out = agreed(scores, np.array([1.0, 0.5, 1.0, 0.5]))
     assert out[0] == 100.0 and out[1] < out[0]
     assert out[2] == -100.0 and out[3] < out[2]
+
+
+def test_unexplained_support_counts_the_pixels_off_the_court() -> None:
+    # pixels on a projected court line are explained, pixels 20 px off one are not; a court
+    # with no polylines (or an empty one among them) explains nothing (or the same)
+    court = load_court("soccer")
+    camera = Camera.look_at([3.0, -62.0, 19.0], [24.0, 2.0, 0.0], 1300.0, [640.0, 360.0], -0.6)
+    polylines = court.polylines(0.5)
+    on = camera.project(np.array([[x, -court.half_width, 0.0] for x in np.linspace(-20, 50, 60)]))
+    on = np.round(on[(on[:, 0] > 0) & (on[:, 0] < 1279) & (on[:, 1] > 25) & (on[:, 1] < 719)])
+    off = on - [0, 20]
+    pixels = np.vstack([on, off]).astype(int)
+    assert len(on) > 10
+    assert unexplained_support(camera, polylines, pixels, (720, 1280)) == len(off)
+    assert unexplained_support(camera, polylines + [np.zeros((0, 3))], pixels,
+                               (720, 1280)) == len(off)
+    assert unexplained_support(camera, [], pixels, (720, 1280)) == len(pixels)
