@@ -520,9 +520,9 @@ def _contiguous_run(t: np.ndarray, seed_lo: float, seed_hi: float, max_gap: floa
     return keep
 
 
-#: the pixel grid orders :func:`detect_lines` can scan in (``look``): as given, half-turned,
-#: transposed
-LOOKS = ("as given", "half-turned", "transposed")
+#: the orders :func:`detect_lines` can scan the pixel grid in (``look``): as given and its
+#: images under the grid's half-turn and its two diagonal mirrors (a group: none repeats another)
+LOOKS = ("as given", "half-turned", "transposed", "transposed and half-turned")
 
 
 def hough_segments(pixels: np.ndarray, min_len: float, look: int = 0) -> np.ndarray:
@@ -536,20 +536,21 @@ def hough_segments(pixels: np.ndarray, min_len: float, look: int = 0) -> np.ndar
     if look not in range(len(LOOKS)):
         raise ValueError(f"`look` must be 0..{len(LOOKS) - 1} ({', '.join(LOOKS)}), got {look}")
     h, w = pixels.shape
+    half_turn, transpose = look in (1, 3), look in (2, 3)
     binary = pixels.astype(np.uint8) * 255
-    if look == 1:
-        binary = np.ascontiguousarray(binary[::-1, ::-1])
-    elif look == 2:
-        binary = np.ascontiguousarray(binary.T)
-    segs = cv2.HoughLinesP(binary, 1, np.pi / 360, threshold=int(0.6 * min_len),
-                           minLineLength=int(min_len), maxLineGap=5)
+    if half_turn:
+        binary = binary[::-1, ::-1]
+    if transpose:
+        binary = binary.T
+    segs = cv2.HoughLinesP(np.ascontiguousarray(binary), 1, np.pi / 360,
+                           threshold=int(0.6 * min_len), minLineLength=int(min_len), maxLineGap=5)
     if segs is None:
         return np.zeros((0, 4))
     segs = segs.reshape(-1, 4).astype(np.float64)
-    if look == 1:
-        segs = np.array([w - 1, h - 1, w - 1, h - 1]) - segs
-    elif look == 2:
+    if transpose:
         segs = segs[:, [1, 0, 3, 2]]
+    if half_turn:
+        segs = np.array([w - 1, h - 1, w - 1, h - 1]) - segs
     return segs
 
 

@@ -66,8 +66,8 @@ MIN_MATCHED = 40
 #: most common surface is looked at again with the pixel grid scanned in another order
 #: (:data:`detection.LOOKS`; the detector's random draw can lose a court line among clutter).
 #: On the 560 frames of WC14 and its seven perturbed versions, the first look left 19 unfitted,
-#: 8 of them frame 172; the second and third looks fit 9 of the other 11 (IoU_part 0.85-0.99)
-MAX_LOOKS = 3
+#: 8 of them frame 172; the other three looks fit the other 11 (IoU_part 0.85-0.99)
+MAX_LOOKS = 4
 #: a keypoint is confirmed by matched samples of two of its lines within this radius (px)
 CONFIRM_RADIUS_PX = 20.0
 #: candidates scoring within this share of the best are told apart by the court's objects
