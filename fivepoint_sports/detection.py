@@ -240,11 +240,10 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
 def grown_convex(mask: np.ndarray, margin: int) -> np.ndarray:
     """``cv2.dilate`` of a filled convex polygon inside the frame (uint8 mask, one run of pixels
     per row; ``cv2.fillConvexPoly`` can leave two in a row of a polygon it clips at the frame's
-    edge) by the elliptic structuring element of radius ``margin``, as a bool mask, for a fifth of
-    the cost
-    (2 ms, not 11, for a 1280 x 720 surface): each row of the result runs from the farthest
-    left to the farthest right of the mask's rows around it, each widened by the element's half
-    width at that row offset."""
+    edge) by the elliptic structuring element of radius ``margin``, as a bool mask, for a fifth
+    of the cost (2 ms, not 11, for a 1280 x 720 surface): each row of the result runs from the
+    farthest left to the farthest right of the mask's rows around it, each widened by the
+    element's half width at that row offset."""
     h, w = mask.shape
     filled = mask.any(axis=1)
     first = np.where(filled, mask.argmax(axis=1), w + 2 * margin).astype(np.int64)
