@@ -265,6 +265,12 @@ class Camera:
         return Camera(self.focal_px, self.R @ Rz180, Rz180 @ self.centre, self.principal_point,
                       self.rms_px, self.covariance)
 
+    def resized(self, scale: float) -> Camera:
+        """The camera of the image resized by ``scale`` (as ``cv2.resize`` maps pixel centres:
+        ``u' = scale u + (scale - 1) / 2``); the pose is the same, the statistics are dropped."""
+        pp = scale * self.principal_point + 0.5 * (scale - 1.0)
+        return Camera(scale * self.focal_px, self.R, self.centre, pp)
+
     def with_stats(self, rms_px: float | None, covariance: np.ndarray | None) -> Camera:
         """A copy carrying a residual RMS and a parameter covariance."""
         return Camera(self.focal_px, self.R, self.centre, self.principal_point, rms_px, covariance)

@@ -68,6 +68,17 @@ MIN_MATCHED = 40
 #: On the 560 frames of WC14 and its seven perturbed versions, the first look left 19 unfitted,
 #: 8 of them frame 172; the other three looks fit the other 11 (IoU_part 0.85-0.99)
 MAX_LOOKS = 4
+#: the width (px) a frame is calibrated at: the pixel scales of the detector and the search
+#: (ridge widths, match, support and merge distances, segment lengths) were set on 1280 x 720
+#: broadcasts. A frame more than :data:`WORKING_RANGE` times narrower or wider is resized to it
+#: (INTER_AREA down, INTER_CUBIC up) and its camera mapped back. WC14 (IoU_part mean, 94.5 %
+#: at 1280 x 720) resized to 640 x 360: 76.7 -> 92.8 %; to 960 x 540: 89.3 -> 94.4 %; to
+#: 1024 x 576: 92.6 -> 93.6 %; to 1920 x 1080: 93.6 -> 94.3 % in half the time.
+WORKING_WIDTH = 1280
+#: ... frames within this factor of it are calibrated as they are: resampling gains nothing
+#: there (WC14 at 1536 x 864: 94.8 % as it is, 94.4 % resized; VNL's 1138 x 640: mean point
+#: error 2.52 px as it is, 3.39 px resized)
+WORKING_RANGE = 1.2
 #: a keypoint is confirmed by matched samples of two of its lines within this radius (px)
 CONFIRM_RADIUS_PX = 20.0
 #: candidates scoring within this share of the best are told apart by the court's objects
@@ -171,22 +182,53 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
     keep_debug : bool
         Keep the intermediate evidence in ``result.debug`` (for drawing).
 
-    Never raises for an image it cannot calibrate: ``status`` says why.
+    A frame much narrower or wider than :data:`WORKING_WIDTH` is calibrated resized to it; the
+    result (camera, points, RMS) is in the frame's own pixels. Never raises for an image it
+    cannot calibrate: ``status`` says why.
     """
     image = _check_image(image)
-    try:
-        return _calibrate(image, court, principal_point, model, find_reference, keep_debug)
-    except (cv2.error, np.linalg.LinAlgError, FloatingPointError) as exc:
-        # a numerical dead end in some corner of the search is a failed frame, not a crash
-        return FrameResult("error", debug={"error": f"{type(exc).__name__}: {exc}"})
-
-
-def _calibrate(image: np.ndarray, court: Court, principal_point: Any, model: ModelLines | None,
-               find_reference: bool, keep_debug: bool) -> FrameResult:
     t0 = time.perf_counter()
     h, w = image.shape[:2]
     pp = np.array([w / 2.0, h / 2.0]) if principal_point is None \
         else np.asarray(principal_point, dtype=float)
+    scale = WORKING_WIDTH / w
+    if 1.0 / WORKING_RANGE <= scale <= WORKING_RANGE:
+        scale = 1.0
+    if scale != 1.0:
+        image = cv2.resize(image, None, fx=scale, fy=scale,
+                           interpolation=cv2.INTER_AREA if scale < 1 else cv2.INTER_CUBIC)
+        pp = scale * pp + 0.5 * (scale - 1.0)  # as Camera.resized maps it
+    try:
+        result = _calibrate(image, court, pp, model, find_reference, keep_debug)
+    except (cv2.error, np.linalg.LinAlgError, FloatingPointError) as exc:
+        # a numerical dead end in some corner of the search is a failed frame, not a crash
+        result = FrameResult("error", debug={"error": f"{type(exc).__name__}: {exc}"})
+    if scale != 1.0:
+        _to_frame_pixels(result, 1.0 / scale)
+    result.time_s = time.perf_counter() - t0
+    return result
+
+
+def _to_frame_pixels(result: FrameResult, scale: float) -> None:
+    """``result`` of the working-size image mapped to the frame resized by ``scale`` (in
+    place); its ``debug`` stays at the working size, with the scale to draw it at."""
+    if result.camera is not None:
+        result.camera = result.camera.resized(scale)
+
+    def back(points: dict[str, tuple[float, float]]) -> dict[str, tuple[float, float]]:
+        return {n: (scale * u + 0.5 * (scale - 1.0), scale * v + 0.5 * (scale - 1.0))
+                for n, (u, v) in points.items()}
+
+    result.keypoints, result.reference_points = back(result.keypoints), \
+        back(result.reference_points)
+    if result.reproj_rms_px is not None:
+        result.reproj_rms_px *= scale
+    if result.debug:
+        result.debug["working_scale"] = 1.0 / scale
+
+
+def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLines | None,
+               find_reference: bool, keep_debug: bool) -> FrameResult:
     model = model or model_lines(court)
     ridge = frame_ridge(image)  # the same for every surface
     first_evidence = line_evidence(image, court, ridge=ridge)
@@ -212,7 +254,6 @@ def _calibrate(image: np.ndarray, court: Court, principal_point: Any, model: Mod
         if fit.ok:
             result = fit
             break
-    result.time_s = time.perf_counter() - t0
     return result
 
 

@@ -47,7 +47,16 @@ def draw_points(image: np.ndarray, points: dict[str, tuple[float, float]], colou
 def draw_debug(image: np.ndarray, result, court: Court) -> np.ndarray:
     """A 2 x 2 sheet for a person to see why a frame did or did not calibrate: the line pixels
     and the playing-surface mask; the lines by direction family (and the ellipse); the court
-    drawn back with the camera and the matched samples; the keypoints and reference points."""
+    drawn back with the camera and the matched samples; the keypoints and reference points.
+    Drawn at the size the frame was calibrated at (``result.debug["working_scale"]``)."""
+    scale = result.debug.get("working_scale", 1.0)
+    camera, keypoints, references = result.camera, result.keypoints, result.reference_points
+    if scale != 1.0:
+        image = cv2.resize(image, None, fx=scale, fy=scale,
+                           interpolation=cv2.INTER_AREA if scale < 1 else cv2.INTER_CUBIC)
+        camera = None if camera is None else camera.resized(scale)
+        keypoints, references = ({n: (scale * u + 0.5 * (scale - 1), scale * v + 0.5 * (scale - 1))
+                                  for n, (u, v) in pts.items()} for pts in (keypoints, references))
     base = image if image.ndim == 3 else cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
     ev = result.debug.get("evidence")
     a = (base * 0.5).astype(np.uint8)
@@ -64,15 +73,15 @@ def draw_debug(image: np.ndarray, result, court: Court) -> np.ndarray:
         cv2.ellipse(b, ellipse.params, (255, 0, 255), 2)
     c = base.copy()
     d = base.copy()
-    if result.camera is not None:
-        draw_court(c, result.camera, court, (0, 255, 0))
+    if camera is not None:
+        draw_court(c, camera, court, (0, 255, 0))
         matches = result.debug.get("matches")
         if matches is not None:
             for p in matches.image.astype(int):
                 cv2.circle(c, tuple(p), 1, (0, 0, 255), -1)
-        draw_court(d, result.camera, court, (0, 160, 0))
-        draw_points(d, result.keypoints, (0, 255, 255))
-        draw_points(d, result.reference_points, (255, 0, 255), marker=cv2.MARKER_TILTED_CROSS)
+        draw_court(d, camera, court, (0, 160, 0))
+        draw_points(d, keypoints, (0, 255, 255))
+        draw_points(d, references, (255, 0, 255), marker=cv2.MARKER_TILTED_CROSS)
     title = f"{result.status} {result.method} points={result.n_points}"
     if result.camera is not None:
         cam = result.camera

@@ -122,3 +122,16 @@ def test_bad_camera_fields_raise(kwargs: dict, message: str) -> None:
     fields.update(kwargs)
     with pytest.raises(ValueError, match=message):
         Camera(**fields)
+
+
+@settings(max_examples=50, deadline=None)
+@given(st.floats(0.2, 5.0))
+def test_resized_camera_sees_the_resized_image(scale: float) -> None:
+    # cv2.resize maps pixel centres u -> scale u + (scale - 1) / 2; resizing back is the identity
+    cam = Camera.look_at([3.0, -62.0, 19.0], [24.0, 2.0, 0.0], 1300.0, [640.0, 360.0], -0.6)
+    X = np.array([[0.0, 0.0, 0.0], [30.0, -20.0, 0.0], [52.5, 3.66, 2.44]])
+    np.testing.assert_allclose(cam.resized(scale).project(X),
+                               scale * cam.project(X) + 0.5 * (scale - 1.0), atol=1e-9)
+    back = cam.resized(scale).resized(1.0 / scale)
+    np.testing.assert_allclose(back.principal_point, cam.principal_point, atol=1e-9)
+    assert back.focal_px == pytest.approx(cam.focal_px) and np.array_equal(back.R, cam.R)

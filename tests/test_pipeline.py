@@ -17,6 +17,7 @@ from fivepoint_sports import Camera, load_court
 from fivepoint_sports.cli import app
 from fivepoint_sports.pipeline import calibrate_image
 from fivepoint_sports.registration import canonical_camera
+from fivepoint_sports.visualisation import draw_debug
 
 # each sport's main camera, asymmetric (off the court's symmetry planes, a little roll)
 SCENES = {
@@ -171,3 +172,23 @@ def test_a_frame_that_fits_no_court_is_looked_at_again(monkeypatch) -> None:
     looks.clear()
     monkeypatch.setattr(pipeline, "MAX_LOOKS", 1)
     assert calibrate_image(img, court).status == "no_fit" and set(looks) == {0}
+
+
+@pytest.mark.parametrize("scale", [0.75, 1.5])
+def test_a_frame_of_another_size_is_calibrated_at_the_working_width(scale: float) -> None:
+    # 960 x 540 and 1920 x 1080: calibrated resized to 1280 px wide, reported in its own pixels
+    court = load_court("soccer")
+    truth = SCENES["soccer"].resized(scale)
+    size = (round(1280 * scale), round(720 * scale))
+    img = draw_frame(court, truth, size=size, surface=SURFACES["soccer"], seed=1, occluders=6)
+    result = calibrate_image(img, court, keep_debug=True)
+    assert result.ok, result.status
+    np.testing.assert_allclose(result.camera.principal_point, [size[0] / 2, size[1] / 2])
+    df, dc, dr = _errors(result.camera, truth)
+    assert df < 0.01 and dr < 0.2 and dc < 0.02 * np.linalg.norm(truth.centre)
+    for name, uv in result.keypoints.items():
+        p = truth.project(np.array(court.keypoints[name])[None])[0]
+        assert np.linalg.norm(p - uv) < 2.0 * scale, name
+    assert result.debug["working_scale"] == pytest.approx(1 / scale)
+    assert result.debug["evidence"].shape == (720, 1280)  # the debug stays at the working size
+    assert draw_debug(img, result, court).shape == (1440, 2560, 3)
