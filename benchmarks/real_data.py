@@ -27,6 +27,9 @@ What it measures (one table; every figure printed beside its target)
   number of frames whose IoU_part moved by more than 0.05. No viewer sees these changes; a
   calibration they move was decided on a knife's edge, and the spread is an honest error bar on
   the WC14 figures (``--skip wc14-stability`` leaves it out: three more WC14 runs).
+* **Resolution** on WC14: the frames resized to 640 x 360, 960 x 540 and 1920 x 1080
+  (:data:`RESOLUTIONS`), each camera mapped back to 1280 x 720 (``Camera.resized``) and scored as
+  above: IoU_part mean (failures 0) and median time (``--skip wc14-resolution``: three more runs).
 * **Time per frame** of ``calibrate_image`` (wall clock around the call), median and 90th
   percentile, per dataset, on one thread: ``OMP_NUM_THREADS``, ``OPENBLAS_NUM_THREADS``,
   ``MKL_NUM_THREADS`` and ``OPENCV_FOR_THREADS_NUM`` are set to 1 before numpy is imported and
@@ -80,6 +83,7 @@ import traceback  # noqa: E402
 from collections.abc import Callable, Iterator  # noqa: E402
 from dataclasses import dataclass, field  # noqa: E402
 from pathlib import Path  # noqa: E402
+from types import SimpleNamespace  # noqa: E402
 from typing import Any  # noqa: E402
 
 import cv2  # noqa: E402
@@ -411,6 +415,42 @@ PERTURBATIONS: dict[str, Callable[[np.ndarray], np.ndarray]] = {
     "light +3 %": lambda im: np.clip(np.rint(im.astype(np.float32) * 1.03), 0, 255
                                      ).astype(np.uint8),
 }
+
+
+#: frame sizes (scales of WC14's 1280 x 720) for the resolution row: users' frames come at
+#: any size, and the detector's pixel scales were set at one
+RESOLUTIONS = (0.5, 0.75, 1.5)
+
+
+def resized_frame(scale: float) -> Callable[[np.ndarray], np.ndarray]:
+    """The frame resized by ``scale`` (INTER_AREA down, INTER_CUBIC up: how a frame of that size
+    would have been made)."""
+    return lambda image: cv2.resize(image, None, fx=scale, fy=scale, interpolation=(
+        cv2.INTER_AREA if scale < 1 else cv2.INTER_CUBIC))
+
+
+def mapped_back(calib: Calibrator, scale: float) -> Calibrator:
+    """``calib`` on a frame resized by ``scale``, its camera mapped back to the original pixels."""
+    def run(image: np.ndarray, court: Court, truth: Truth) -> Any:
+        res = calib(image, court, truth)
+        cam = getattr(res, "camera", None)
+        if cam is None:
+            return res
+        return SimpleNamespace(status=getattr(res, "status", "no_status"),
+                               camera=cam.resized(1.0 / scale), homography=None)
+    return run
+
+
+def wc14_resolution_row(name: str, outs: dict[float, list[FrameOutcome]]) -> Row:
+    """IoU_part mean (failures 0) and median time at each of :data:`RESOLUTIONS`."""
+    def part(o: FrameOutcome) -> float:
+        return o.iou_part if o.ok and math.isfinite(o.iou_part) else 0.0
+
+    sizes = " | ".join(f"{round(1280 * k)} x {round(720 * k)}" for k in outs)
+    means = " | ".join(_pct(float(np.mean([part(o) for o in v]))) for v in outs.values())
+    times = " | ".join(f"{summarise(o.time_ms for o in v).median:.0f}" for v in outs.values())
+    return Row(name, f"resolution: IoU_part mean (%) / median ms, at {sizes}",
+               f"{means} / {times}")
 
 
 def run_wc14(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome], None],
@@ -808,7 +848,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--shift-m", type=float, default=1.0, help="self-test shift (m)")
     parser.add_argument("--seed", type=int, default=0, help="self-test noise seed")
     parser.add_argument("--skip", nargs="*", default=[],
-                        choices=["wc14", "wc14-stability", "vnl", "renders"],
+                        choices=["wc14", "wc14-stability", "wc14-resolution", "vnl",
+                                 "renders"],
                         help="sections to leave out")
     parser.add_argument("--render-seeds", type=int, nargs="+", default=[RENDER_SEED],
                         help=f"render seeds, each a clip per sport, pooled (default "
@@ -854,6 +895,12 @@ def main(argv: list[str] | None = None) -> int:
                     timings["wc14 stability"] = time.perf_counter() - t0
                     rows.append(wc14_stability_row(f"WC14 ({len(outs)} frames)", outs,
                                                    perturbed))
+                if "wc14-resolution" not in args.skip and not args.self_test:
+                    t0 = time.perf_counter()
+                    sized = {k: run_wc14(mapped_back(calib, k), args.limit, lambda o: None,
+                                         resized_frame(k)) for k in RESOLUTIONS}
+                    timings["wc14 resolution"] = time.perf_counter() - t0
+                    rows.append(wc14_resolution_row(f"WC14 ({len(outs)} frames)", sized))
                 goal = [o for o in outs if o.goal_in_view]
                 rest = [o for o in outs if not o.goal_in_view]
                 rows += wc14_rows(f"WC14, goal in view ({len(goal)})", goal, False)
