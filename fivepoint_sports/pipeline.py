@@ -66,7 +66,10 @@ MIN_MATCHED = 40
 #: most common surface is looked at again with the pixel grid scanned in another order
 #: (:data:`detection.LOOKS`; the detector's random draw can lose a court line among clutter).
 #: On the 560 frames of WC14 and its seven perturbed versions, the first look left 19 unfitted,
-#: 8 of them frame 172; the other three looks fit the other 11 (IoU_part 0.85-0.99)
+#: 8 of them frame 172; the other three looks fit the other 11 (IoU_part 0.85-0.99). On four
+#: versions not used to choose them (JPEG q80, noise 2, blur 1 px, gamma 0.9) they fit 10 more
+#: frames, IoU_part mean 91.2 -> 94.2 %, one of them wrongly (172 under gamma, matched 0.60, a
+#: camera 1.3 m above the pitch; the right fits they gave matched 0.58-0.99)
 MAX_LOOKS = 4
 #: the width (px) a frame is calibrated at: the pixel scales of the detector and the search
 #: (ridge widths, match, support and merge distances, segment lengths) were set on 1280 x 720
