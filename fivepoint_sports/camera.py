@@ -70,6 +70,19 @@ def _wrap180(deg: float) -> float:
     return wrapped
 
 
+def resized_pixels(uv: Any, scale: float) -> np.ndarray:
+    """Pixel positions (..., 2) in the image resized by ``scale``, as ``cv2.resize`` maps pixel
+    centres: ``u' = scale u + (scale - 1) / 2``."""
+    return scale * np.asarray(uv, dtype=float) + 0.5 * (scale - 1.0)
+
+
+def resized_points(points: dict[str, tuple[float, float]], scale: float
+                   ) -> dict[str, tuple[float, float]]:
+    """Named pixel positions in the image resized by ``scale`` (:func:`resized_pixels`)."""
+    return {n: (float(u), float(v)) for n, (u, v) in
+            ((n, resized_pixels(uv, scale)) for n, uv in points.items())}
+
+
 def is_rotation(R: np.ndarray, atol: float = 1e-9) -> bool:
     """True for a proper 3 x 3 rotation (orthonormal, det +1)."""
     R = np.asarray(R, dtype=float)
@@ -266,10 +279,10 @@ class Camera:
                       self.rms_px, self.covariance)
 
     def resized(self, scale: float) -> Camera:
-        """The camera of the image resized by ``scale`` (as ``cv2.resize`` maps pixel centres:
-        ``u' = scale u + (scale - 1) / 2``); the pose is the same, the statistics are dropped."""
-        pp = scale * self.principal_point + 0.5 * (scale - 1.0)
-        return Camera(scale * self.focal_px, self.R, self.centre, pp)
+        """The camera of the image resized by ``scale`` (:func:`resized_pixels`); the pose is
+        the same, the statistics are dropped."""
+        return Camera(scale * self.focal_px, self.R, self.centre,
+                      resized_pixels(self.principal_point, scale))
 
     def with_stats(self, rms_px: float | None, covariance: np.ndarray | None) -> Camera:
         """A copy carrying a residual RMS and a parameter covariance."""

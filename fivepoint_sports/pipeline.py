@@ -22,7 +22,7 @@ import cv2
 import numpy as np
 
 from .calibration import calibrate_points
-from .camera import Camera
+from .camera import Camera, resized_pixels, resized_points
 from .courts import Court
 from .detection import (
     LOOKS,
@@ -200,7 +200,7 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
     if scale != 1.0:
         image = cv2.resize(image, None, fx=scale, fy=scale,
                            interpolation=cv2.INTER_AREA if scale < 1 else cv2.INTER_CUBIC)
-        pp = scale * pp + 0.5 * (scale - 1.0)  # as Camera.resized maps it
+        pp = resized_pixels(pp, scale)
     try:
         result = _calibrate(image, court, pp, model, find_reference, keep_debug)
     except (cv2.error, np.linalg.LinAlgError, FloatingPointError) as exc:
@@ -218,12 +218,8 @@ def _to_frame_pixels(result: FrameResult, scale: float) -> None:
     if result.camera is not None:
         result.camera = result.camera.resized(scale)
 
-    def back(points: dict[str, tuple[float, float]]) -> dict[str, tuple[float, float]]:
-        return {n: (scale * u + 0.5 * (scale - 1.0), scale * v + 0.5 * (scale - 1.0))
-                for n, (u, v) in points.items()}
-
-    result.keypoints, result.reference_points = back(result.keypoints), \
-        back(result.reference_points)
+    result.keypoints = resized_points(result.keypoints, scale)
+    result.reference_points = resized_points(result.reference_points, scale)
     if result.reproj_rms_px is not None:
         result.reproj_rms_px *= scale
     if result.debug:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import cv2
 import numpy as np
 
-from .camera import Camera
+from .camera import Camera, resized_points
 from .courts import Court
 
 FAMILY_COLOURS = ((0, 0, 255), (255, 128, 0), (0, 220, 255))  # BGR: red, blue, yellow
@@ -55,8 +55,7 @@ def draw_debug(image: np.ndarray, result, court: Court) -> np.ndarray:
         image = cv2.resize(image, None, fx=scale, fy=scale,
                            interpolation=cv2.INTER_AREA if scale < 1 else cv2.INTER_CUBIC)
         camera = None if camera is None else camera.resized(scale)
-        keypoints, references = ({n: (scale * u + 0.5 * (scale - 1), scale * v + 0.5 * (scale - 1))
-                                  for n, (u, v) in pts.items()} for pts in (keypoints, references))
+        keypoints, references = (resized_points(p, scale) for p in (keypoints, references))
     base = image if image.ndim == 3 else cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
     ev = result.debug.get("evidence")
     a = (base * 0.5).astype(np.uint8)
