@@ -26,6 +26,7 @@ from .camera import Camera, resized_pixels, resized_points
 from .courts import Court
 from .detection import (
     LOOKS,
+    ImageLine,
     LineEvidence,
     detect_ellipse,
     detect_lines,
@@ -71,6 +72,11 @@ MIN_MATCHED = 40
 #: frames, IoU_part mean 91.2 -> 94.2 %, one of them wrongly (172 under gamma, matched 0.60, a
 #: camera 1.3 m above the pitch; the right fits they gave matched 0.58-0.99)
 MAX_LOOKS = 4
+#: ... if the first look's lines hold at least this share of the surface's line pixels: the
+#: frames the other looks fitted, 0.20-0.37 (WC14's own: 0.14 or more, median 0.35); crops of
+#: WC14's crowd, 0.01-0.60, those of 27 000 line pixels or more (600-800 ms with the looks)
+#: 0.01-0.12
+MIN_LINE_SHARE = 0.15
 #: the width (px) a frame is calibrated at: the pixel scales of the detector and the search
 #: (ridge widths, match, support and merge distances, segment lengths) were set on 1280 x 720
 #: broadcasts. A frame more than :data:`WORKING_RANGE` times narrower or wider is resized to it
@@ -231,8 +237,9 @@ def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLine
     model = model or model_lines(court)
     ridge = frame_ridge(image)  # the same for every surface
     first_evidence = line_evidence(image, court, ridge=ridge)
+    first_lines = detect_lines(first_evidence)
     result = _calibrate_surface(image, first_evidence, court, pp, model, find_reference,
-                                keep_debug)
+                                keep_debug, lines=first_lines)
     if not result.ok:
         # the most common smooth colour need not be the court's (a hall floor in front of a side
         # camera): the next ones, and the fit that the image confirms best
@@ -247,7 +254,12 @@ def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLine
                 fits.append(fit)
         if fits:
             result = max(fits, key=lambda fit: fit.matched_fraction)
-    for look in range(1, min(MAX_LOOKS, len(LOOKS)) if result.status == "no_fit" else 1):
+    # another look at a court whose line was lost, not at texture (a crowd, a close-up), whose
+    # line pixels the lines hardly explain
+    share = sum(ln.support for ln in first_lines) / max(int(first_evidence.pixels.sum()), 1)
+    looks = min(MAX_LOOKS, len(LOOKS)) if result.status == "no_fit" and \
+        share >= MIN_LINE_SHARE else 1
+    for look in range(1, looks):
         fit = _calibrate_surface(image, first_evidence, court, pp, model, find_reference,
                                  keep_debug, look)
         if fit.ok:
@@ -257,10 +269,10 @@ def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLine
 
 
 def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, pp: np.ndarray,
-                       model: ModelLines, find_reference: bool, keep_debug: bool, look: int = 0
-                       ) -> FrameResult:
+                       model: ModelLines, find_reference: bool, keep_debug: bool, look: int = 0,
+                       lines: list[ImageLine] | None = None) -> FrameResult:
     """:func:`calibrate_image` on the line evidence of one playing-surface colour, with the
-    lines :func:`detect_lines` finds with ``look``."""
+    lines :func:`detect_lines` finds with ``look`` (``lines``, when already found)."""
     h, w = image.shape[:2]
     debug: dict[str, Any] = {"evidence": evidence, "look": look} if keep_debug else {}
 
@@ -270,7 +282,7 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
 
     if evidence.pixels.sum() < 50:
         return done(FrameResult("no_court"))
-    lines = detect_lines(evidence, look=look)
+    lines = detect_lines(evidence, look=look) if lines is None else lines
     families = group_by_direction(painted_lines(lines, image), image_diagonal=math.hypot(h, w))
     if keep_debug:
         debug["lines"] = lines

@@ -158,8 +158,8 @@ def test_a_frame_that_fits_no_court_is_looked_at_again(monkeypatch) -> None:
         looks.append(kw.get("look", 0))
         return detect(evidence, **kw)
 
-    def register_court(*args, **kw):
-        return [] if len(looks) == 1 else register(*args, **kw)
+    def register_court(*args, **kw):  # the first look's registration finds nothing
+        return [] if not any(looks[1:]) else register(*args, **kw)
 
     monkeypatch.setattr(pipeline, "detect_lines", detect_lines)
     monkeypatch.setattr(pipeline, "register_court", register_court)
@@ -168,8 +168,13 @@ def test_a_frame_that_fits_no_court_is_looked_at_again(monkeypatch) -> None:
     assert looks[0] == 0 and looks[-1] == 1  # the other surfaces (first look) came between
     df, dc, dr = _errors(result.camera, truth)
     assert df < 0.01 and dr < 0.2 and dc < 0.02 * np.linalg.norm(truth.centre)
+    # nor when its lines explain too little of its line pixels (texture, not a court)
+    looks.clear()
+    monkeypatch.setattr(pipeline, "MIN_LINE_SHARE", 1.01)
+    assert calibrate_image(img, court).status == "no_fit" and set(looks) == {0}
     # without another look the frame stays unfitted
     looks.clear()
+    monkeypatch.setattr(pipeline, "MIN_LINE_SHARE", 0.0)
     monkeypatch.setattr(pipeline, "MAX_LOOKS", 1)
     assert calibrate_image(img, court).status == "no_fit" and set(looks) == {0}
 
