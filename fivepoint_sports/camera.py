@@ -279,10 +279,15 @@ class Camera:
                       self.rms_px, self.covariance)
 
     def resized(self, scale: float) -> Camera:
-        """The camera of the image resized by ``scale`` (:func:`resized_pixels`); the pose is
-        the same, the statistics are dropped."""
+        """The camera of the image resized by ``scale`` (:func:`resized_pixels`): the same pose;
+        the focal length, the RMS and the focal length's rows of the covariance scaled."""
+        cov = None
+        if self.covariance is not None:
+            J = np.diag([scale] + [1.0] * (len(self.covariance) - 1))
+            cov = J @ self.covariance @ J
         return Camera(scale * self.focal_px, self.R, self.centre,
-                      resized_pixels(self.principal_point, scale))
+                      resized_pixels(self.principal_point, scale),
+                      None if self.rms_px is None else scale * self.rms_px, cov)
 
     def with_stats(self, rms_px: float | None, covariance: np.ndarray | None) -> Camera:
         """A copy carrying a residual RMS and a parameter covariance."""

@@ -70,20 +70,23 @@ MIN_MATCHED = 40
 #: 8 of them frame 172; the other three looks fit the other 11 (IoU_part 0.85-0.99). On four
 #: versions not used to choose them (JPEG q80, noise 2, blur 1 px, gamma 0.9) they fit 10 more
 #: frames, IoU_part mean 91.2 -> 94.2 %, one of them wrongly (172 under gamma, matched 0.60, a
-#: camera 1.3 m above the pitch; the right fits they gave matched 0.58-0.99)
+#: camera 1.3 m above the pitch; the right fits they gave matched 0.58-0.99). All these frames
+#: pass the gate below.
 MAX_LOOKS = 4
 #: ... if the first look's lines hold at least this share of the surface's line pixels: the
-#: frames the other looks fitted, 0.20-0.37 (WC14's own: 0.14 or more, median 0.35); crops of
-#: WC14's crowd, 0.01-0.60, those of 27 000 line pixels or more (600-800 ms with the looks)
-#: 0.01-0.12
-MIN_LINE_SHARE = 0.15
-#: the width (px) a frame is calibrated at: the pixel scales of the detector and the search
-#: (ridge widths, match, support and merge distances, segment lengths) were set on 1280 x 720
-#: broadcasts. A frame more than :data:`WORKING_RANGE` times narrower or wider is resized to it
+#: frames the other looks fitted hold 0.20-0.37, WC14's own frames 0.14 or more (median 0.35);
+#: crops of WC14's crowd 0.01-0.60, those of 27 000 line pixels or more (600-800 ms with the
+#: looks) 0.01-0.12
+MIN_LINE_SHARE = 0.13
+#: the frame size (px) the pixel scales of the detector and the search (ridge widths, match,
+#: support and merge distances, segment lengths) were set at. A frame whose diagonal is more
+#: than :data:`WORKING_RANGE` times shorter or longer is resized to this one's diagonal
 #: (INTER_AREA down, INTER_CUBIC up) and its camera mapped back. WC14 (IoU_part mean, 94.5 %
 #: at 1280 x 720) resized to 640 x 360: 76.7 -> 92.8 %; to 960 x 540: 89.3 -> 94.4 %; to
-#: 1024 x 576: 92.6 -> 93.6 %; to 1920 x 1080: 93.6 -> 94.3 % in half the time.
-WORKING_WIDTH = 1280
+#: 1024 x 576: 92.6 -> 93.6 %; to 1920 x 1080: 93.6 -> 94.3 % in half the time. This assumes
+#: lines as wide as in a frame resized from a broadcast (a 640 x 360 frame drawn with 3 px
+#: lines loses by the resizing)
+WORKING_SIZE = (1280, 720)
 #: ... frames within this factor of it are calibrated as they are: resampling gains nothing
 #: there (WC14 at 1536 x 864: 94.8 % as it is, 94.4 % resized; VNL's 1138 x 640: mean point
 #: error 2.52 px as it is, 3.39 px resized)
@@ -191,45 +194,58 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
     keep_debug : bool
         Keep the intermediate evidence in ``result.debug`` (for drawing).
 
-    A frame much narrower or wider than :data:`WORKING_WIDTH` is calibrated resized to it; the
-    result (camera, points, RMS) is in the frame's own pixels. Never raises for an image it
-    cannot calibrate: ``status`` says why.
+    A frame much smaller or larger than :data:`WORKING_SIZE` is calibrated resized to it
+    (:func:`working_scale`); the result (camera, points, RMS) is in the frame's own pixels.
+    Never raises for an image it cannot calibrate: ``status`` says why.
     """
     image = _check_image(image)
     t0 = time.perf_counter()
     h, w = image.shape[:2]
     pp = np.array([w / 2.0, h / 2.0]) if principal_point is None \
         else np.asarray(principal_point, dtype=float)
-    scale = WORKING_WIDTH / w
-    if 1.0 / WORKING_RANGE <= scale <= WORKING_RANGE:
-        scale = 1.0
-    if scale != 1.0:
-        image = cv2.resize(image, None, fx=scale, fy=scale,
-                           interpolation=cv2.INTER_AREA if scale < 1 else cv2.INTER_CUBIC)
-        pp = resized_pixels(pp, scale)
+    scale = working_scale(image.shape)
     try:
+        if scale != 1.0:
+            image, pp = to_working_size(image, scale), resized_pixels(pp, scale)
         result = _calibrate(image, court, pp, model, find_reference, keep_debug)
     except (cv2.error, np.linalg.LinAlgError, FloatingPointError) as exc:
         # a numerical dead end in some corner of the search is a failed frame, not a crash
         result = FrameResult("error", debug={"error": f"{type(exc).__name__}: {exc}"})
     if scale != 1.0:
-        _to_frame_pixels(result, 1.0 / scale)
+        to_frame_pixels(result, scale, keep_debug)
     result.time_s = time.perf_counter() - t0
     return result
 
 
-def _to_frame_pixels(result: FrameResult, scale: float) -> None:
-    """``result`` of the working-size image mapped to the frame resized by ``scale`` (in
-    place); its ``debug`` stays at the working size, with the scale to draw it at."""
-    if result.camera is not None:
-        result.camera = result.camera.resized(scale)
+def working_scale(shape: tuple[int, ...]) -> float:
+    """The factor a frame of this shape is resized by to be calibrated: to the diagonal of
+    :data:`WORKING_SIZE`, unless within :data:`WORKING_RANGE` of it, or unless that would leave
+    a side under 32 px (then 1)."""
+    h, w = shape[:2]
+    scale = math.hypot(*WORKING_SIZE) / math.hypot(w, h)
+    if 1.0 / WORKING_RANGE <= scale <= WORKING_RANGE or min(h, w) * scale < 32:
+        return 1.0
+    return scale
 
-    result.keypoints = resized_points(result.keypoints, scale)
-    result.reference_points = resized_points(result.reference_points, scale)
+
+def to_working_size(image: np.ndarray, scale: float) -> np.ndarray:
+    """The frame resized by ``scale`` (INTER_AREA down, INTER_CUBIC up)."""
+    return cv2.resize(image, None, fx=scale, fy=scale,
+                      interpolation=cv2.INTER_AREA if scale < 1 else cv2.INTER_CUBIC)
+
+
+def to_frame_pixels(result: FrameResult, scale: float, keep_debug: bool = False) -> None:
+    """``result`` of a frame resized by ``scale`` mapped back to the frame's pixels (in place);
+    with ``keep_debug`` its ``debug`` stays at the working size, with the scale to draw it at."""
+    back = 1.0 / scale
+    if result.camera is not None:
+        result.camera = result.camera.resized(back)
+    result.keypoints = resized_points(result.keypoints, back)
+    result.reference_points = resized_points(result.reference_points, back)
     if result.reproj_rms_px is not None:
-        result.reproj_rms_px *= scale
-    if result.debug:
-        result.debug["working_scale"] = 1.0 / scale
+        result.reproj_rms_px *= back
+    if keep_debug:
+        result.debug["working_scale"] = scale
 
 
 def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLines | None,

@@ -18,10 +18,17 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from .camera import Camera
+from .camera import Camera, resized_pixels
 from .courts import Court
 from .errors import DegenerateConfigurationError
-from .pipeline import FrameResult, calibrate_image, confirmed_keypoints
+from .pipeline import (
+    FrameResult,
+    calibrate_image,
+    confirmed_keypoints,
+    to_frame_pixels,
+    to_working_size,
+    working_scale,
+)
 from .refinement import refine_point_to_line
 from .registration import (
     LineMatches,
@@ -110,12 +117,19 @@ class Tracker:
     _centres: list[np.ndarray] = field(default_factory=list, repr=False)
     _fixed: np.ndarray | None = field(default=None, repr=False)
     _since_check: int = field(default=0, repr=False)
+    _pp: np.ndarray | None = field(default=None, repr=False)  # at the working size
 
     def __post_init__(self) -> None:
         self.model = self.model or model_lines(self.court)
 
     def step(self, image: np.ndarray) -> FrameResult:
         t0 = time.perf_counter()
+        # tracked at the size the cold detector works at (its search distances are pixels)
+        scale = working_scale(image.shape)
+        if scale != 1.0:
+            image = to_working_size(image, scale)
+        self._pp = None if self.principal_point is None else \
+            resized_pixels(self.principal_point, scale)
         gray = image if image.ndim == 2 else cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
         gray = gray.astype(np.float32)
         thumb = _thumbnail(gray)
@@ -133,11 +147,13 @@ class Tracker:
         if result is None:
             self._reset()
             result = self._cold(image)
+        if scale != 1.0:
+            to_frame_pixels(result, scale)
         result.time_s = time.perf_counter() - t0
         return result
 
     def _cold(self, image: np.ndarray) -> FrameResult:
-        result = calibrate_image(image, self.court, self.principal_point, model=self.model)
+        result = calibrate_image(image, self.court, self._pp, model=self.model)
         self._since_check = 0
         if result.ok:
             self._camera = result.camera
@@ -147,7 +163,7 @@ class Tracker:
     def _recheck(self, image: np.ndarray, tracked: FrameResult) -> FrameResult:
         """Detect afresh; keep the track unless the detection explains the lines clearly better
         (then the track restarts from it)."""
-        cold = calibrate_image(image, self.court, self.principal_point, model=self.model)
+        cold = calibrate_image(image, self.court, self._pp, model=self.model)
         self._since_check = 0
         if cold.ok and cold.matched_fraction > tracked.matched_fraction + 0.1:
             self._reset()

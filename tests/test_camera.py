@@ -13,6 +13,7 @@ from fivepoint_sports.camera import (
     angles_from_rotation,
     is_rotation,
     level_rotation,
+    resized_pixels,
     rotation_from_angles,
 )
 
@@ -135,3 +136,26 @@ def test_resized_camera_sees_the_resized_image(scale: float) -> None:
     back = cam.resized(scale).resized(1.0 / scale)
     np.testing.assert_allclose(back.principal_point, cam.principal_point, atol=1e-9)
     assert back.focal_px == pytest.approx(cam.focal_px) and np.array_equal(back.R, cam.R)
+
+
+@pytest.mark.parametrize("scale", [0.5, 0.75, 1.5, 2.0])
+def test_resized_pixels_is_where_cv2_resize_puts_a_point(scale: float) -> None:
+    # a Gaussian dot at a sub-pixel position, resized as the pipeline resizes frames: its
+    # centroid lands where resized_pixels says (INTER_AREA down, INTER_CUBIC up)
+    h, w = 120, 160
+    p = np.array([61.3, 47.8])
+    ys, xs = np.mgrid[:h, :w]
+    dot = np.exp(-((xs - p[0]) ** 2 + (ys - p[1]) ** 2) / (2 * 3.0**2)).astype(np.float32)
+    out = cv2.resize(dot, None, fx=scale, fy=scale,
+                     interpolation=cv2.INTER_AREA if scale < 1 else cv2.INTER_CUBIC)
+    ys2, xs2 = np.mgrid[:out.shape[0], :out.shape[1]]
+    centroid = np.array([np.sum(xs2 * out), np.sum(ys2 * out)]) / np.sum(out)
+    np.testing.assert_allclose(centroid, resized_pixels(p, scale), atol=0.01)
+
+
+def test_resized_camera_keeps_its_statistics_in_the_new_pixels() -> None:
+    cam = Camera.look_at([3.0, -62.0, 19.0], [24.0, 2.0, 0.0], 1300.0, [640.0, 360.0], -0.6)
+    cov = np.diag(np.arange(1.0, 8.0))
+    small = cam.with_stats(0.8, cov).resized(0.5)
+    assert small.rms_px == pytest.approx(0.4)
+    np.testing.assert_allclose(small.covariance, np.diag([0.25, 2, 3, 4, 5, 6, 7]))

@@ -197,3 +197,27 @@ def test_a_frame_of_another_size_is_calibrated_at_the_working_width(scale: float
     assert result.debug["working_scale"] == pytest.approx(1 / scale)
     assert result.debug["evidence"].shape == (720, 1280)  # the debug stays at the working size
     assert draw_debug(img, result, court).shape == (1440, 2560, 3)
+
+
+def test_a_result_is_mapped_back_to_the_frame_pixels() -> None:
+    # camera, keypoints, reference points and RMS of a frame calibrated at twice its size
+    from fivepoint_sports.pipeline import FrameResult, to_frame_pixels
+
+    cam = SCENES["soccer"]
+    big = FrameResult("ok", cam.with_stats(1.0, None).resized(2.0), "five_point",
+                      {"a": (101.5, 41.5)}, {"b": (21.5, 61.5)}, 0.8, 0.9)
+    to_frame_pixels(big, 2.0)
+    assert big.camera.focal_px == pytest.approx(cam.focal_px)
+    np.testing.assert_allclose(big.camera.principal_point, cam.principal_point)
+    assert big.camera.rms_px == pytest.approx(1.0) and big.reproj_rms_px == pytest.approx(0.4)
+    assert big.keypoints == {"a": (50.5, 20.5)} and big.reference_points == {"b": (10.5, 30.5)}
+
+
+def test_working_scale() -> None:
+    from fivepoint_sports.pipeline import working_scale
+
+    assert working_scale((720, 1280)) == 1.0 and working_scale((640, 1138)) == 1.0
+    assert working_scale((1280, 720)) == 1.0  # a portrait frame of the same diagonal
+    assert working_scale((1080, 1920)) == pytest.approx(2 / 3)
+    assert working_scale((360, 640)) == pytest.approx(2.0)
+    assert working_scale((32, 90000)) == 1.0  # resizing would leave a side under 32 px
