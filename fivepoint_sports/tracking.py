@@ -126,10 +126,12 @@ class Tracker:
         t0 = time.perf_counter()
         # tracked at the size the cold detector works at (its search distances are pixels)
         scale = working_scale(image.shape)
+        h, w = image.shape[:2]
+        pp = np.array([w / 2.0, h / 2.0]) if self.principal_point is None \
+            else np.asarray(self.principal_point, dtype=float)
+        self._pp = resized_pixels(pp, scale)  # the frame's centre maps back to itself
         if scale != 1.0:
             image = to_working_size(image, scale)
-        self._pp = None if self.principal_point is None else \
-            resized_pixels(self.principal_point, scale)
         gray = image if image.ndim == 2 else cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
         gray = gray.astype(np.float32)
         thumb = _thumbnail(gray)

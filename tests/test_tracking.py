@@ -37,6 +37,8 @@ def test_tracks_a_clip_and_restarts_after_cuts(clip: Path) -> None:
     for frame in read_frames(str(clip)):
         result = tracker.step(frame.image)
         assert result.ok, (frame.index, result.status)
+        # tracked at 1280 x 720, reported in the clip's 960 x 540 pixels
+        np.testing.assert_allclose(result.camera.principal_point, [480.0, 270.0], atol=1e-9)
         methods.append(result.method)
         t = truth[frame.index]
         errs.append((abs(result.camera.focal_px / t.focal_px - 1),
