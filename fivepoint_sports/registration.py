@@ -645,13 +645,18 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     if not n_plausible:
         return []
     gain = line_gain(evidence)
+
+    def judged(Hk: np.ndarray) -> np.ndarray:
+        """The full line scores of the homographies (K, 3, 3), weighed by their agreement."""
+        return agreed(score_hypotheses(Hk, evidence, model, gain=gain),
+                      surface_agreement(Hk, evidence, court))
+
     # a circle's hypotheses are only as good as its ellipse's fit (a short arc's puts the far
     # side of the view some 20 px off) and can score below look-alikes until refined: the best
     # of them are refined whatever the others score
     Hc = Hs[circular]
     if len(Hc):
-        Hc = Hc[np.argsort(-agreed(score_hypotheses(Hc, evidence, model, gain=gain),
-                                   surface_agreement(Hc, evidence, court)))[:CIRCLE_REFINE]]
+        Hc = Hc[np.argsort(-judged(Hc))[:CIRCLE_REFINE]]
     # coarse samples for all (sparser ones first when there are many), the full ones for the best
     if len(Hs) > SPARSE_KEEP:
         sparse = score_hypotheses(Hs, evidence, _coarse(model, 24), gain=gain)
@@ -663,8 +668,7 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         Hs, scores = Hs[top], scores[top]
     scores = agreed(scores, surface_agreement(Hs, evidence, court))
     Hs = Hs[np.argsort(-scores)[:COARSE_KEEP]]
-    scores = agreed(score_hypotheses(Hs, evidence, model, gain=gain),
-                    surface_agreement(Hs, evidence, court))
+    scores = judged(Hs)
     found: list[Registration] = []
     min_ridge = ridge_floor(evidence)
     on_ellipse = None if ellipse is None else ellipse_pixels(ellipse, evidence)
@@ -687,8 +691,7 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     chosen = list(first)
     if len(chosen) > top_k:
         Hq = np.array([first[k][0].homography for k in chosen])
-        quick = agreed(score_hypotheses(Hq, evidence, model, gain=gain),
-                       surface_agreement(Hq, evidence, court))
+        quick = judged(Hq)
         chosen = [chosen[i] for i in np.argsort(-quick, kind="stable")[:top_k]]
     starts: list[tuple[Camera, bool]] = []
     pool = np.concatenate([ranked[chosen], Hc]) if chosen else Hc
@@ -700,7 +703,6 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         if going:
             cam, _ = _refine_levels(cam, evidence, model, min_ridge, REFINE_SCHEDULE[1:])
         cam = canonical_camera(cam, court)  # the matches in the reported frame too
-        matches = match_samples(cam, evidence, model, REFINE_SCHEDULE[-1], min_ridge)
         if not plausible(cam.homography[None], principal_point, (w, h), court)[0]:
             # the refinement can slide into a camera the hypotheses were pruned of: one on the
             # ground projects every court line onto the horizon, where one image line explains
@@ -709,11 +711,10 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         if any(np.linalg.norm(cam.centre - r.camera.centre) < 0.5 and
                abs(cam.focal_px / r.camera.focal_px - 1) < 0.02 for r in found):
             continue
-        H = cam.homography[None]
-        final = float(agreed(score_hypotheses(H, evidence, model, gain=gain),
-                             surface_agreement(H, evidence, court))[0])
+        final = float(judged(cam.homography[None])[0])
         final -= UNEXPLAINED_PENALTY * unexplained_support(cam, polylines, support,
                                                            evidence.shape)
+        matches = match_samples(cam, evidence, model, REFINE_SCHEDULE[-1], min_ridge)
         found.append(Registration(cam, final, matches, n_all, n_plausible))
     return sorted(found, key=lambda r: -r.score)
 
