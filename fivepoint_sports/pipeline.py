@@ -200,9 +200,7 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
     """
     image = _check_image(image)
     t0 = time.perf_counter()
-    h, w = image.shape[:2]
-    pp = np.array([w / 2.0, h / 2.0]) if principal_point is None \
-        else np.asarray(principal_point, dtype=float)
+    pp = frame_principal_point(image.shape, principal_point)
     scale = working_scale(image.shape)
     try:
         if scale != 1.0:
@@ -215,6 +213,13 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
         to_frame_pixels(result, scale, keep_debug)
     result.time_s = time.perf_counter() - t0
     return result
+
+
+def frame_principal_point(shape: tuple[int, ...], principal_point: Any = None) -> np.ndarray:
+    """``principal_point`` as an array, or the centre of a frame of this shape by default."""
+    h, w = shape[:2]
+    return np.array([w / 2.0, h / 2.0]) if principal_point is None \
+        else np.asarray(principal_point, dtype=float)
 
 
 def working_scale(shape: tuple[int, ...]) -> float:

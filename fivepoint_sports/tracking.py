@@ -25,6 +25,7 @@ from .pipeline import (
     FrameResult,
     calibrate_image,
     confirmed_keypoints,
+    frame_principal_point,
     to_frame_pixels,
     to_working_size,
     working_scale,
@@ -126,10 +127,8 @@ class Tracker:
         t0 = time.perf_counter()
         # tracked at the size the cold detector works at (its search distances are pixels)
         scale = working_scale(image.shape)
-        h, w = image.shape[:2]
-        pp = np.array([w / 2.0, h / 2.0]) if self.principal_point is None \
-            else np.asarray(self.principal_point, dtype=float)
-        self._pp = resized_pixels(pp, scale)  # the frame's centre maps back to itself
+        # the frame's centre, mapped to the working size, maps back to itself
+        self._pp = resized_pixels(frame_principal_point(image.shape, self.principal_point), scale)
         if scale != 1.0:
             image = to_working_size(image, scale)
         gray = image if image.ndim == 2 else cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)

@@ -7,6 +7,7 @@ import numpy as np
 
 from .camera import Camera, resized_points
 from .courts import Court
+from .pipeline import to_working_size
 
 FAMILY_COLOURS = ((0, 0, 255), (255, 128, 0), (0, 220, 255))  # BGR: red, blue, yellow
 
@@ -52,8 +53,7 @@ def draw_debug(image: np.ndarray, result, court: Court) -> np.ndarray:
     scale = result.debug.get("working_scale", 1.0)
     camera, keypoints, references = result.camera, result.keypoints, result.reference_points
     if scale != 1.0:
-        image = cv2.resize(image, None, fx=scale, fy=scale,
-                           interpolation=cv2.INTER_AREA if scale < 1 else cv2.INTER_CUBIC)
+        image = to_working_size(image, scale)
         camera = None if camera is None else camera.resized(scale)
         keypoints, references = (resized_points(p, scale) for p in (keypoints, references))
     base = image if image.ndim == 3 else cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
