@@ -226,11 +226,10 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
     mask = np.zeros((h, w), np.uint8)
     if not keep:
         return mask.astype(bool)
-    region = np.isin(labels, keep)
-    rows = np.flatnonzero(region.any(axis=1))  # its hull is that of each row's two ends
-    ends = np.concatenate([region[rows].argmax(axis=1),
-                           region.shape[1] - 1 - region[rows, ::-1].argmax(axis=1)])
-    pts = np.column_stack([ends, np.concatenate([rows, rows])]) * 4 + 2
+    filled, first, last = _row_ends(np.isin(labels, keep))
+    rows = np.flatnonzero(filled)  # the region's hull is that of each row's two ends
+    pts = np.column_stack([np.concatenate([first[rows], last[rows]]),
+                           np.concatenate([rows, rows])]) * 4 + 2
     hull = cv2.convexHull(pts.astype(np.int32))
     cv2.fillConvexPoly(mask, hull, 1)
     margin = max(3, int(SURFACE_MARGIN * math.hypot(h, w)))
@@ -245,9 +244,9 @@ def grown_convex(mask: np.ndarray, margin: int) -> np.ndarray:
     farthest left to the farthest right of the mask's rows around it, each widened by the
     element's half width at that row offset."""
     h, w = mask.shape
-    filled = mask.any(axis=1)
-    first = np.where(filled, mask.argmax(axis=1), w + 2 * margin).astype(np.int64)
-    last = np.where(filled, w - 1 - mask[:, ::-1].argmax(axis=1), -1 - 2 * margin)
+    filled, first, last = _row_ends(mask)
+    first = np.where(filled, first, w + 2 * margin)
+    last = np.where(filled, last, -1 - 2 * margin)
     disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * margin + 1,) * 2)
     half = np.where(disc.any(axis=1), margin - disc.argmax(axis=1), -2 * w)  # per row offset
     offsets = np.arange(-margin, margin + 1)
@@ -258,6 +257,15 @@ def grown_convex(mask: np.ndarray, margin: int) -> np.ndarray:
     hi = np.where(inside, last[rows] + half, -1).max(axis=1)
     x = np.arange(w)
     return (x >= lo[:, None]) & (x <= hi[:, None])
+
+
+def _row_ends(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Per row of a mask (H, W): whether it has a pixel, and the columns of its first and last
+    (int64; meaningless in empty rows)."""
+    filled = mask.any(axis=1)
+    first = mask.argmax(axis=1).astype(np.int64)
+    last = mask.shape[1] - 1 - mask[:, ::-1].argmax(axis=1).astype(np.int64)
+    return filled, first, last
 
 
 def _smooth(gray: np.ndarray) -> np.ndarray:
