@@ -110,6 +110,7 @@ from fivepoint_sports.evaluation import (  # noqa: E402
 )
 from fivepoint_sports.export import camera_from_row, read_camera_csv  # noqa: E402
 from fivepoint_sports.geometry import homography_dlt  # noqa: E402
+from fivepoint_sports.pipeline import to_working_size  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 DATA = REPO / ".." / "shared" / "data"
@@ -423,10 +424,9 @@ RESOLUTIONS = (0.5, 0.75, 1.5)
 
 
 def resized_frame(scale: float) -> Callable[[np.ndarray], np.ndarray]:
-    """The frame resized by ``scale`` (INTER_AREA down, INTER_CUBIC up: how a frame of that size
-    would have been made)."""
-    return lambda image: cv2.resize(image, None, fx=scale, fy=scale, interpolation=(
-        cv2.INTER_AREA if scale < 1 else cv2.INTER_CUBIC))
+    """The frame resized by ``scale`` as the pipeline resizes (INTER_AREA down, INTER_CUBIC up:
+    how a frame of that size would have been made)."""
+    return lambda image: to_working_size(image, scale)
 
 
 def mapped_back(calib: Calibrator, scale: float) -> Calibrator:
@@ -441,13 +441,15 @@ def mapped_back(calib: Calibrator, scale: float) -> Calibrator:
     return run
 
 
+def _part(o: FrameOutcome) -> float:
+    """IoU_part of a frame, a failure counting 0."""
+    return o.iou_part if o.ok and math.isfinite(o.iou_part) else 0.0
+
+
 def wc14_resolution_row(name: str, outs: dict[float, list[FrameOutcome]]) -> Row:
     """IoU_part mean (failures 0) and median time at each of :data:`RESOLUTIONS`."""
-    def part(o: FrameOutcome) -> float:
-        return o.iou_part if o.ok and math.isfinite(o.iou_part) else 0.0
-
     sizes = " | ".join(f"{round(1280 * k)} x {round(720 * k)}" for k in outs)
-    means = " | ".join(_pct(float(np.mean([part(o) for o in v]))) for v in outs.values())
+    means = " | ".join(_pct(float(np.mean([_part(o) for o in v]))) for v in outs.values())
     times = " | ".join(f"{summarise(o.time_ms for o in v).median:.0f}" for v in outs.values())
     return Row(name, f"resolution: IoU_part mean (%) / median ms, at {sizes}",
                f"{means} / {times}")
@@ -748,13 +750,10 @@ def wc14_stability_row(name: str, base: list[FrameOutcome],
                        perturbed: dict[str, list[FrameOutcome]]) -> Row:
     """IoU_part mean (failures 0) of the frames changed as :data:`PERTURBATIONS` says, and how
     many frames' IoU_part moved by more than 0.05 from the unchanged frames'."""
-    def part(o: FrameOutcome) -> float:
-        return o.iou_part if o.ok and math.isfinite(o.iou_part) else 0.0
-
     means, moved = [], []
     for outs in perturbed.values():
-        means.append(_pct(float(np.mean([part(o) for o in outs]))))
-        moved.append(str(sum(abs(part(a) - part(b)) > 0.05
+        means.append(_pct(float(np.mean([_part(o) for o in outs]))))
+        moved.append(str(sum(abs(_part(a) - _part(b)) > 0.05
                              for a, b in zip(base, outs, strict=True))))
     return Row(name, f"stability: IoU_part mean (%) / frames moved > 0.05, under "
                      f"{' | '.join(perturbed)}",
