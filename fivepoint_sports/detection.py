@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import cv2
 import numpy as np
@@ -912,6 +912,30 @@ def ellipse_pixels(ellipse: ImageEllipse, evidence: LineEvidence, tol_px: float 
     pts = np.column_stack([xs, ys]).astype(np.float64)
     on = _on_conic(ellipse.conic, pts, evidence.normal[ys, xs].astype(np.float64), tol_px)
     return pts[on]
+
+
+def detect_ellipses(evidence: LineEvidence, lines: list[ImageLine], count: int,
+                    tol_px: float = 2.0, found: list[ImageEllipse] = ()) -> list[ImageEllipse]:
+    """Up to ``count`` ellipses, best-supported first (:func:`detect_ellipse`), after those
+    ``found`` already: each next one among the line pixels the ones before do not hold (the
+    centre circle, then a penalty arc)."""
+    found = list(found)
+    free = evidence.pixels.copy()
+
+    def erase(ellipse: ImageEllipse) -> None:
+        on = np.round(ellipse_pixels(ellipse, evidence, 2.0 * tol_px)).astype(int)
+        free[on[:, 1], on[:, 0]] = False
+
+    for ellipse in found:
+        erase(ellipse)
+    while len(found) < count:
+        ellipse = detect_ellipse(replace(evidence, pixels=free) if found else evidence, lines,
+                                 tol_px)
+        if ellipse is None:
+            break
+        found.append(ellipse)
+        erase(ellipse)
+    return found
 
 
 def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float = 2.0,

@@ -26,9 +26,10 @@ from .camera import Camera, resized_pixels, resized_points
 from .courts import Court
 from .detection import (
     LOOKS,
+    ImageEllipse,
     ImageLine,
     LineEvidence,
-    detect_ellipse,
+    detect_ellipses,
     detect_lines,
     frame_ridge,
     group_by_direction,
@@ -86,6 +87,7 @@ MIN_LINE_SHARE = 0.13
 #: 1024 x 576: 92.6 -> 93.6 %; to 1920 x 1080: 93.6 -> 94.3 % in half the time. This assumes
 #: lines as wide as in a frame resized from a broadcast (a 640 x 360 frame drawn with 3 px
 #: lines loses by the resizing)
+MAX_ELLIPSES = 2
 WORKING_SIZE = (1280, 720)
 #: ... frames within this factor of it are calibrated as they are: resampling gains nothing
 #: there (WC14 at 1536 x 864: 94.8 % as it is, 94.4 % resized; VNL's 1138 x 640: mean point
@@ -307,20 +309,25 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
     families = group_by_direction(painted_lines(lines, image), image_diagonal=math.hypot(h, w))
     if keep_debug:
         debug["lines"] = lines
-    ellipse = detect_ellipse(evidence, lines) if circle_chords(court, model) else None
+    circles = bool(circle_chords(court, model))
+    ellipses = detect_ellipses(evidence, lines, 1) if circles else []
     if keep_debug:
-        debug["ellipse"] = ellipse
-    if not families[0] or (not families[1] and ellipse is None):
+        debug["ellipses"] = ellipses
+    if not families[0] or (not families[1] and not ellipses):
         # one direction of lines alone fixes no court, unless with a circle
         return done(FrameResult("no_court" if len(lines) < 3 else "no_fit"))
-    candidates = register_court(evidence, families, court, pp, model, ellipse=ellipse)
-    if not candidates:
-        return done(FrameResult("no_fit"))
     gray = smoothed_gray(image)
-    reg = _confirmed_by_objects(candidates, gray, court) if court.objects else candidates[0]
-    matched = len(reg.matches.world)
-    fraction = matched / max(reg.matches.in_view, 1)
-    if matched < MIN_MATCHED or fraction < MIN_MATCHED_FRACTION:
+    reg, fraction = _registered(evidence, families, court, pp, model, ellipses, gray)
+    if reg is None and ellipses and MAX_ELLIPSES > 1:
+        # the first circle may show without the line it needs (the centre circle without the
+        # halfway line): the next ones too (a penalty arc on the penalty area's front)
+        more = detect_ellipses(evidence, lines, MAX_ELLIPSES, found=ellipses)
+        if len(more) > len(ellipses):
+            ellipses = more
+            if keep_debug:
+                debug["ellipses"] = ellipses
+            reg, fraction = _registered(evidence, families, court, pp, model, ellipses, gray)
+    if reg is None:
         return done(FrameResult("no_fit", matched_fraction=fraction))
     camera = reg.camera
     floor = ridge_floor(evidence)
@@ -345,6 +352,22 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
         debug["matches"] = matches
     return done(FrameResult("ok", camera, method, keypoints, refs, _residual_rms(camera, matches),
                             fraction))
+
+
+def _registered(evidence: LineEvidence, families: tuple[list[ImageLine], list[ImageLine]],
+                court: Court, pp: np.ndarray, model: ModelLines, ellipses: list[ImageEllipse],
+                gray: np.ndarray) -> tuple[Registration | None, float]:
+    """The best registration (:func:`register_court`, then :func:`_confirmed_by_objects`) and
+    its matched fraction; None if it matches too little of the court in view."""
+    candidates = register_court(evidence, families, court, pp, model, ellipses=ellipses)
+    if not candidates:
+        return None, 0.0
+    reg = _confirmed_by_objects(candidates, gray, court) if court.objects else candidates[0]
+    matched = len(reg.matches.world)
+    fraction = matched / max(reg.matches.in_view, 1)
+    if matched < MIN_MATCHED or fraction < MIN_MATCHED_FRACTION:
+        return None, fraction
+    return reg, fraction
 
 
 def _confirmed_by_objects(candidates: list[Registration], gray: np.ndarray,

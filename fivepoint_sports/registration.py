@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import cv2
@@ -624,23 +625,22 @@ class Registration:
 
 def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list[ImageLine]],
                    court: Court, principal_point: np.ndarray, model: ModelLines | None = None,
-                   top_k: int = 4, ellipse: ImageEllipse | None = None) -> list[Registration]:
+                   top_k: int = 4, ellipses: Sequence[ImageEllipse] = ()) -> list[Registration]:
     """Cameras that explain the line pixels, best first (empty when no hypothesis survives):
     the ``top_k`` best hypotheses (after the first level of the refinement for the
-    :data:`PRESCREEN_K` best) and the :data:`CIRCLE_REFINE` best circle hypotheses, each
-    refined, implausible refined cameras dropped and near-duplicates merged."""
+    :data:`PRESCREEN_K` best) and the :data:`CIRCLE_REFINE` best hypotheses of each ellipse,
+    each refined, implausible refined cameras dropped and near-duplicates merged."""
     model = model or model_lines(court)
     h, w = evidence.shape
-    Hs = enumerate_hypotheses(families[0], families[1], model)
-    from_lines = len(Hs)
-    if ellipse is not None:
-        Hs = np.concatenate([Hs, circle_hypotheses(ellipse, families[0], families[1], court,
-                                                   model)])
+    Hs = [enumerate_hypotheses(families[0], families[1], model)]
+    Hs += [circle_hypotheses(e, families[0], families[1], court, model) for e in ellipses]
+    source = np.concatenate([np.full(len(H), i) for i, H in enumerate(Hs)])  # 0: lines
+    Hs = np.concatenate(Hs)
     n_all = len(Hs)
     if not n_all:
         return []
     ok = plausible(Hs, principal_point, (w, h), court)
-    Hs, circular = Hs[ok], np.arange(n_all)[ok] >= from_lines
+    Hs, source = Hs[ok], source[ok]
     n_plausible = len(Hs)
     if not n_plausible:
         return []
@@ -654,9 +654,9 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     # a circle's hypotheses are only as good as its ellipse's fit (a short arc's puts the far
     # side of the view some 20 px off) and can score below look-alikes until refined: the best
     # of them are refined whatever the others score
-    Hc = Hs[circular]
-    if len(Hc):
-        Hc = Hc[np.argsort(-judged(Hc))[:CIRCLE_REFINE]]
+    Hc = [Hs[source == i] for i in range(1, len(ellipses) + 1)]
+    Hc = np.concatenate([H[np.argsort(-judged(H))[:CIRCLE_REFINE]] for H in Hc if len(H)] or
+                        [np.zeros((0, 3, 3))])
     # coarse samples for all (sparser ones first when there are many), the full ones for the best
     if len(Hs) > SPARSE_KEEP:
         sparse = score_hypotheses(Hs, evidence, _coarse(model, 24), gain=gain)
@@ -671,9 +671,9 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     scores = judged(Hs)
     found: list[Registration] = []
     min_ridge = ridge_floor(evidence)
-    on_ellipse = None if ellipse is None else ellipse_pixels(ellipse, evidence)
     polylines = court.polylines(0.5)
-    support = _support_pixels(families, on_ellipse, evidence.shape)
+    support = _support_pixels(families, [ellipse_pixels(e, evidence) for e in ellipses],
+                              evidence.shape)
     # an unrefined hypothesis is some pixels off where its lines leave the image lines: the
     # best PRESCREEN_K take the first, widest level of the refinement and are ranked again;
     # the best top_k of them, and the circle's best, go on through the other levels
@@ -739,13 +739,11 @@ def _distinct(Hs: np.ndarray, court: Court, px: float = DISTINCT_PX) -> list[int
 
 
 def _support_pixels(families: tuple[list[ImageLine], list[ImageLine]],
-                    circle_px: np.ndarray | None, shape: tuple[int, int]) -> np.ndarray:
-    """(P, 2) integer pixels in the image of the families' lines and of the circle's pixels
-    ``circle_px`` (N, 2), each set's own (a pixel two lines share counts for both)."""
+                    circle_px: list[np.ndarray], shape: tuple[int, int]) -> np.ndarray:
+    """(P, 2) integer pixels in the image of the families' lines and of the circles' pixels
+    ``circle_px`` (each (N, 2)), each set's own (a pixel two lines share counts for both)."""
     h, w = shape
-    sets = [line.pixels for line in families[0] + families[1]]
-    if circle_px is not None:
-        sets.append(circle_px)
+    sets = [line.pixels for line in families[0] + families[1]] + list(circle_px)
     if not sets:
         return np.zeros((0, 2), int)
     px = np.round(np.concatenate(sets)).astype(int)

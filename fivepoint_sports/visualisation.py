@@ -67,9 +67,9 @@ def draw_debug(image: np.ndarray, result, court: Court) -> np.ndarray:
         e = line.endpoints.astype(int)
         colour = FAMILY_COLOURS[line.family] if line.family >= 0 else FAMILY_COLOURS[2]
         cv2.line(b, tuple(e[0]), tuple(e[1]), colour, 2, cv2.LINE_AA)
-    ellipse = result.debug.get("ellipse")
-    if ellipse is not None and ellipse.params:
-        cv2.ellipse(b, ellipse.params, (255, 0, 255), 2)
+    for ellipse in result.debug.get("ellipses", []):
+        if ellipse.params:
+            cv2.ellipse(b, ellipse.params, (255, 0, 255), 2)
     c = base.copy()
     d = base.copy()
     if camera is not None:

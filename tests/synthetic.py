@@ -10,12 +10,13 @@ import numpy as np
 from fivepoint_sports.camera import Camera
 from fivepoint_sports.courts import Court
 from fivepoint_sports.detection import (
-    detect_ellipse,
+    detect_ellipses,
     detect_lines,
     group_by_direction,
     line_evidence,
     painted_lines,
 )
+from fivepoint_sports.pipeline import MAX_ELLIPSES
 from fivepoint_sports.registration import Registration, circle_chords, model_lines, register_court
 
 
@@ -60,7 +61,7 @@ def court_candidates(image: np.ndarray, court: Court) -> list[Registration]:
     families = group_by_direction(painted_lines(lines, image),
                                   image_diagonal=float(np.hypot(*image.shape[:2])))
     model = model_lines(court)
-    ellipse = detect_ellipse(evidence, lines) if circle_chords(court, model) else None
+    ellipses = detect_ellipses(evidence, lines, MAX_ELLIPSES) if circle_chords(court, model) else []
     h, w = image.shape[:2]
     return register_court(evidence, families, court, np.array([w / 2.0, h / 2.0]), model,
-                          ellipse=ellipse)
+                          ellipses=ellipses)

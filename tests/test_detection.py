@@ -16,6 +16,7 @@ from fivepoint_sports.detection import (
     ImageLine,
     bending,
     detect_ellipse,
+    detect_ellipses,
     detect_lines,
     group_by_direction,
     grown_convex,
@@ -366,6 +367,25 @@ def test_ellipse_of_a_circle_is_found() -> None:
     (cx, cy), (a2, b2), _ = _ellipse_params(img)
     assert (cx, cy) == pytest.approx((320, 300), abs=2.0)
     assert sorted((a2 / 2, b2 / 2)) == pytest.approx([60, 180], abs=3.0)
+
+
+def test_ellipses_are_found_best_supported_first() -> None:
+    # a centre circle and, smaller, a penalty arc: the second is looked for among the pixels
+    # the first does not hold
+    img = _field()
+    cv2.ellipse(img, (200, 330), (150, 50), 2.0, 0, 360, (235, 235, 235), 3, cv2.LINE_AA)
+    cv2.ellipse(img, (500, 260), (90, 30), -4.0, 0, 360, (235, 235, 235), 3, cv2.LINE_AA)
+    ev = line_evidence(np.clip(img, 0, 255).astype(np.uint8))
+    lines = detect_lines(ev)
+    found = detect_ellipses(ev, lines, 3)
+    assert len(found) == 2  # nothing else is an ellipse
+    assert [e.params[0] for e in found] == [pytest.approx((200, 330), abs=2.0),
+                                             pytest.approx((500, 260), abs=2.0)]
+    assert sorted(found[1].params[1]) == pytest.approx([60, 180], abs=4.0)
+    assert found[0].support > found[1].support
+    assert [e.params for e in detect_ellipses(ev, lines, 1)] == [found[0].params]
+    assert [e.params for e in detect_ellipses(ev, lines, 2, found=found[:1])] == \
+        [e.params for e in found]
 
 
 @pytest.mark.parametrize("seed", range(20))

@@ -179,6 +179,23 @@ def test_a_frame_that_fits_no_court_is_looked_at_again(monkeypatch) -> None:
     assert calibrate_image(img, court).status == "no_fit" and set(looks) == {0}
 
 
+def test_a_circle_without_its_line_gives_way_to_the_next(monkeypatch) -> None:
+    # the end of the centre circle without the halfway line, and the penalty area with its arc
+    # (as in WC14's frame 172): the centre circle makes no hypothesis, the penalty arc on the
+    # penalty area's front does
+    import fivepoint_sports.pipeline as pipeline
+
+    court = load_court("soccer")
+    truth = Camera.from_angles(74.8, 83.6, 0.0, [0.4, -73.9, 13.5], 3200.0, [639.5, 359.5])
+    img = draw_frame(court, truth, surface=SURFACES["soccer"], seed=1, occluders=12)
+    result = calibrate_image(img, court, keep_debug=True)
+    assert result.ok and len(result.debug["ellipses"]) == 2
+    df, dc, dr = _errors(result.camera, truth)
+    assert df < 0.01 and dr < 0.2 and dc < 0.01 * np.linalg.norm(truth.centre)
+    monkeypatch.setattr(pipeline, "MAX_ELLIPSES", 1)
+    assert calibrate_image(img, court).status == "no_fit"
+
+
 @pytest.mark.parametrize("scale", [0.75, 1.5])
 def test_a_frame_of_another_size_is_calibrated_at_the_working_width(scale: float) -> None:
     # 960 x 540 and 1920 x 1080: calibrated resized to 1280 px wide, reported in its own pixels
