@@ -232,8 +232,12 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
                            np.concatenate([rows, rows])]) * 4 + 2
     hull = cv2.convexHull(pts.astype(np.int32))
     cv2.fillConvexPoly(mask, hull, 1)
-    margin = max(3, int(SURFACE_MARGIN * math.hypot(h, w)))
-    return grown_convex(mask, margin)
+    return grown_convex(mask, surface_margin((h, w)))
+
+
+def surface_margin(shape: tuple[int, ...]) -> int:
+    """The margin (px) :func:`surface_mask` grows the surface by in a frame of this shape."""
+    return max(3, int(SURFACE_MARGIN * math.hypot(shape[0], shape[1])))
 
 
 def grown_convex(mask: np.ndarray, margin: int) -> np.ndarray:
@@ -489,6 +493,14 @@ VP_MIN_GAP = 0.05
 #: 2 deg, beside a shadow's edge that took its place, made the second family instead of the
 #: halfway line: frame 186)
 FAMILY_SEPARATION_DEG = 5.0
+#: a line whose pixels lie (median) farther than this (px) outside the playing surface, in the
+#: margin its mask is grown by, is a court line only with the surface's colour on both sides:
+#: on WC14, 29 of the 152 lines in the families that are no court line's (by the GT) and 1 of
+#: the 362 court lines lie farther out (a goal line, frame 155)
+MAX_OUTSIDE_PX = 8.0
+#: ... each side's colour within this (a, b) distance of the surface's: that goal line is, 28 of
+#: the 29 other lines are not
+SIDE_CHROMA = 25.0
 #: a painted line is this many grey levels brighter than the surface on each side (median)
 LINE_SIDE_CONTRAST = 4.0
 
@@ -668,6 +680,49 @@ def painted_lines(lines: list[ImageLine], image: np.ndarray,
                 above.append(float(np.median(centre - gray[q[:, 1], q[:, 0]])))
             sides.append(max(above))
         if min(sides) >= contrast:
+            kept.append(ln)
+    return kept
+
+
+def lines_on_surface(lines: list[ImageLine], evidence: LineEvidence,
+                     image: np.ndarray) -> list[ImageLine]:
+    """The lines but those off the playing surface: in the margin its mask is grown by, farther
+    than :data:`MAX_OUTSIDE_PX` outside it (the median of their pixels), with another colour
+    than the surface's on a side (:data:`SIDE_CHROMA`). These are the edges and the lettering
+    of the boards behind a far touchline; a court line there (a goal line in the thin strip of
+    grass before the boards, which the mask's hull leaves out) has the surface on both sides.
+    A grey frame keeps all its lines (no colour to tell)."""
+    if image.ndim == 2 or _is_grey(image) or not lines:
+        return list(lines)
+    h, w = evidence.shape
+    margin = surface_margin(evidence.shape)
+    # (a mask without an edge has no finite distance to it)
+    inside = np.minimum(cv2.distanceTransform(evidence.field.astype(np.uint8), cv2.DIST_L2, 3),
+                        margin)
+
+    def chroma(p: np.ndarray) -> np.ndarray:  # (N, 2) a, b of the pixels at (N, 2) p
+        q = np.clip(np.rint(p).astype(int), 0, [w - 1, h - 1])
+        lab = cv2.cvtColor(image[q[:, 1], q[:, 0]][:, None], cv2.COLOR_BGR2LAB)
+        return lab[:, 0, 1:].astype(np.float64)
+
+    surface = None
+    kept = []
+    for ln in lines:
+        p = np.rint(ln.pixels).astype(int)
+        p = p[(p[:, 0] >= 0) & (p[:, 0] < w) & (p[:, 1] >= 0) & (p[:, 1] < h)]
+        if not len(p):
+            continue
+        if margin - float(np.median(inside[p[:, 1], p[:, 0]])) <= MAX_OUTSIDE_PX:
+            kept.append(ln)
+            continue
+        if surface is None:  # the surface's colour: the median over a sample of its mask
+            ys, xs = np.nonzero(evidence.field)
+            surface = np.median(chroma(np.column_stack([xs, ys])[::50]), axis=0)
+        # each side: the closest to the surface's colour of the medians 4, 7 and 10 px away
+        sides = [min(float(np.median(np.linalg.norm(
+            chroma(ln.pixels + sign * reach * ln.normal) - surface, axis=1)))
+            for reach in (4.0, 7.0, 10.0)) for sign in (1.0, -1.0)]
+        if max(sides) <= SIDE_CHROMA:
             kept.append(ln)
     return kept
 

@@ -34,6 +34,7 @@ from .detection import (
     frame_ridge,
     group_by_direction,
     line_evidence,
+    lines_on_surface,
     painted_lines,
 )
 from .errors import DegenerateConfigurationError
@@ -306,7 +307,8 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
     if evidence.pixels.sum() < 50:
         return done(FrameResult("no_court"))
     lines = detect_lines(evidence, look=look) if lines is None else lines
-    families = group_by_direction(painted_lines(lines, image), image_diagonal=math.hypot(h, w))
+    families = group_by_direction(painted_lines(lines_on_surface(lines, evidence, image), image),
+                                  image_diagonal=math.hypot(h, w))
     if keep_debug:
         debug["lines"] = lines
     circles = bool(circle_chords(court, model))

@@ -22,6 +22,7 @@ from fivepoint_sports.detection import (
     grown_convex,
     hough_segments,
     line_evidence,
+    lines_on_surface,
     painted_lines,
     ridge_strength,
     surface_mask,
@@ -349,6 +350,28 @@ def test_shadow_edges_are_not_painted_lines() -> None:
     assert any(abs(ln.offset - ln.normal @ [320, 300]) < 4 for ln in lines)  # the edge, found
     painted = painted_lines(lines, frame)
     assert len(painted) == 1 and abs(painted[0].normal @ [330, 210] - painted[0].offset) < 2
+
+
+def test_a_boards_lettering_is_not_a_court_line() -> None:
+    # a red board behind the far touchline, in the margin the surface's mask is grown by: the
+    # white line along its lettering passes for a painted line, but it stands off the surface
+    h, w = 720, 1280
+    img = np.full((h, w, 3), (60, 125, 70), np.float32)
+    img[:170] = (50, 50, 60)
+    img[170:200] = (40, 40, 190)
+    for y in (185, 215):  # the board's line, the touchline
+        cv2.line(img, (0, y), (w, y), (235, 235, 235), 3, cv2.LINE_AA)
+    cv2.line(img, (300, 720), (700, 215), (235, 235, 235), 3, cv2.LINE_AA)
+    img += np.random.default_rng(0).normal(0, 3.0, img.shape)
+    frame = np.clip(img, 0, 255).astype(np.uint8)
+    ev = line_evidence(frame)
+    painted = painted_lines(detect_lines(ev), frame)
+    assert sorted(round(ln.midpoint[1]) for ln in painted) == [185, 215, 465]
+    kept = lines_on_surface(painted, ev, frame)
+    assert sorted(round(ln.midpoint[1]) for ln in kept) == [215, 465]
+    # a grey frame has no colour to tell by: all are kept
+    grey = cv2.cvtColor(cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY), cv2.COLOR_GRAY2BGR)
+    assert len(lines_on_surface(painted, ev, grey)) == len(painted)
 
 
 def _ellipse_params(img: np.ndarray) -> tuple:
