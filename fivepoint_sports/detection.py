@@ -95,7 +95,9 @@ class LineEvidence:
     ``ridge``: (H, W) float32 ridge strength; ``pixels``: (H, W) bool thinned line pixels;
     ``field``: (H, W) bool playing-surface mask; ``distance``: (H, W) float32 distance (px) to the
     nearest line pixel; ``normal``: (H, W, 2) float32 unit normal across the ridge at the
-    candidate line pixels, zero elsewhere (:func:`ridge_strength` gives it everywhere).
+    candidate line pixels, zero elsewhere (:func:`ridge_strength` gives it everywhere);
+    ``gray``: (H, W) float32 smoothed grey levels of a colour frame, for the two-sided test of
+    the matching (``registration.match_samples``), None for a grey frame.
     """
 
     ridge: np.ndarray
@@ -103,6 +105,7 @@ class LineEvidence:
     field: np.ndarray
     distance: np.ndarray
     normal: np.ndarray
+    gray: np.ndarray | None = None
 
     @property
     def shape(self) -> tuple[int, int]:
@@ -466,7 +469,10 @@ def line_evidence(image: np.ndarray, court: Court | None = None,
     pixels[:b] = pixels[-b:] = False
     pixels[:, :b] = pixels[:, -b:] = False
     distance = cv2.distanceTransform((~pixels).astype(np.uint8), cv2.DIST_L2, 3)
-    return LineEvidence(strength, pixels, field_mask, distance, normal)
+    # a grey frame's lines can be as faint as its shade's edges (VNL): no two-sided test there
+    sides = None if image.ndim == 2 or _is_grey(image) else \
+        cv2.GaussianBlur(gray, (0, 0), 1.0).astype(np.float32)
+    return LineEvidence(strength, pixels, field_mask, distance, normal, sides)
 
 
 #: Hough segments shorter than this fraction of the image diagonal are ignored

@@ -82,6 +82,14 @@ REFINE_COARSE_ITERATIONS = 4
 #: darker or blurred versions of it, 560 frames: IoU_part mean 91.96 -> 92.49 % at 8, 92.31 at
 #: 6, 92.12 at 12; VNL: 10 of the 12 wrong fits put right, one made; 5-10 ms a frame)
 PRESCREEN_K = 8
+#: the matching's two-sided test: a ridge that is not this many grey levels brighter than the
+#: surface on both sides (a step edge: the foot of the boards behind a far touchline) counts
+#: ONE_SIDED_WEIGHT of itself. On WC14 and its 7 perturbed versions, weights 0, 0.3 and 1
+#: (no test) give IoU_part 95.92, 96.06, 95.81 %, IoU_whole 86.98, 87.07, 85.72 %; contrasts
+#: 1, 2, 4 (weight 0) 96.03, 95.92, 95.81 %. Not in grey frames: VNL's lines within 8 px went
+#: 203 -> 193 of 206 with it
+PEAK_SIDE_CONTRAST = 2.0
+ONE_SIDED_WEIGHT = 0.3
 
 
 @dataclass(frozen=True)
@@ -569,13 +577,32 @@ def profile_peaks(profile: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarr
     return offset, peak, interior
 
 
+def brighter_on_both_sides(gray: np.ndarray, uv: np.ndarray, normal: np.ndarray, reach: int,
+                           contrast: float = PEAK_SIDE_CONTRAST) -> np.ndarray:
+    """(K, 2 reach + 1) whether each offset along the normals is ``contrast`` grey levels
+    brighter than ``gray`` on both sides, on each side 3, 6 or 9 px away, whichever is darkest
+    (as :func:`~fivepoint_sports.detection.painted_lines` tests a line): a painted line is, a
+    step edge (the boards' foot, a shadow's edge) is not."""
+    far = 9
+    g = across(gray, uv, normal, reach + far)
+    centre = g[:, far:g.shape[1] - far]
+    sides = [np.max([centre - g[:, far + s * r:g.shape[1] - far + s * r] for r in (3, 6, 9)],
+                    axis=0) for s in (1, -1)]
+    return np.minimum(*sides) >= contrast
+
+
 def match_samples(camera: Camera, evidence: LineEvidence, model: ModelLines,
                   search_px: float, min_ridge: float) -> LineMatches:
     """Project the model's samples and find, along each projected line's normal within
-    ``search_px``, the ridge's maximum."""
+    ``search_px``, the ridge's maximum; in a colour frame, the ridge where it is not brighter
+    than the surface on both sides counts :data:`ONE_SIDED_WEIGHT` of itself."""
     m = int(math.ceil(search_px))
     idx, uv, normal = project_samples(camera, model, evidence.shape, m)
-    offset, peak, interior = profile_peaks(across(evidence.ridge, uv, normal, m))
+    profile = across(evidence.ridge, uv, normal, m)
+    if evidence.gray is not None:
+        profile = np.where(brighter_on_both_sides(evidence.gray, uv, normal, m), profile,
+                           ONE_SIDED_WEIGHT * profile)
+    offset, peak, interior = profile_peaks(profile)
     ok = interior & (peak >= min_ridge)
     found = uv + offset[:, None] * normal
     return LineMatches(model.samples[idx[ok]], found[ok], normal[ok], model.line_index[idx[ok]],

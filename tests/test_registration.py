@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import cv2
 import numpy as np
 import pytest
 from synthetic import court_candidates, draw_frame
@@ -165,3 +166,39 @@ def test_unexplained_support_counts_the_pixels_off_the_court() -> None:
     assert unexplained_support(camera, polylines + [np.zeros((0, 3))], pixels,
                                (720, 1280)) == len(off)
     assert unexplained_support(camera, [], pixels, (720, 1280)) == len(pixels)
+
+
+def test_a_faint_touchline_is_matched_before_the_foot_of_the_boards(monkeypatch) -> None:
+    # a far touchline faded to a quarter of its contrast, a dark board whose foot runs 8 px
+    # behind it: the foot's step edge is the stronger ridge, but not brighter on both sides
+    import fivepoint_sports.registration as registration
+
+    court = load_court("soccer")
+    truth = Camera.look_at([3.0, -62.0, 19.0], [24.0, 2.0, 0.0], 1300.0, [640.0, 360.0], -0.6)
+    surface = np.array((60, 125, 70), np.float32)
+    img = draw_frame(court, truth, surface=(60, 125, 70), line_px=1, noise=0.0)
+    img = img.astype(np.float32)
+    model = model_lines(court)
+    far = [line.name for line in court.lines].index("far_touchline")
+    uv = truth.project(model.samples[model.line_index == far])
+    uv = uv[(uv[:, 0] > 10) & (uv[:, 0] < 1270)]
+    top = [[uv[-1, 0], 0], [uv[0, 0], 0]]
+    band = np.zeros(img.shape[:2], np.uint8)
+    cv2.fillPoly(band, [np.vstack([uv + [0, 12], top]).astype(np.int32)], 1)
+    img[band > 0] = surface + 0.25 * (img[band > 0] - surface)
+    cv2.fillPoly(img, [np.vstack([uv - [0, 8], top]).astype(np.int32)], (20, 20, 20))
+    img += np.random.default_rng(0).normal(0, 2.0, img.shape)
+    evidence = line_evidence(np.clip(img, 0, 255).astype(np.uint8), court)
+
+    def far_offsets() -> np.ndarray:  # of the far touchline's matches from the true line
+        m = registration.match_samples(truth, evidence, model, 12.0, ridge_floor(evidence))
+        on = m.line_index == far
+        return np.sum((m.image[on] - truth.project(m.world[on])) * m.normals[on], axis=1)
+
+    offsets = far_offsets()
+    assert len(offsets) >= 20 and np.mean(np.abs(offsets) < 1.0) > 0.9
+    monkeypatch.setattr(registration, "ONE_SIDED_WEIGHT", 1.0)  # without the two-sided test
+    assert np.median(np.abs(far_offsets())) > 4.0
+    # a grey frame's lines can be as faint as its edges: no test there
+    grey = cv2.cvtColor(np.clip(img, 0, 255).astype(np.uint8), cv2.COLOR_BGR2GRAY)
+    assert evidence.gray is not None and line_evidence(grey, court).gray is None
