@@ -470,9 +470,9 @@ def line_evidence(image: np.ndarray, court: Court | None = None,
     pixels[:, :b] = pixels[:, -b:] = False
     distance = cv2.distanceTransform((~pixels).astype(np.uint8), cv2.DIST_L2, 3)
     # a grey frame's lines can be as faint as its shade's edges (VNL): no two-sided test there
-    sides = None if image.ndim == 2 or _is_grey(image) else \
+    smooth_gray = None if image.ndim == 2 or _is_grey(image) else \
         cv2.GaussianBlur(gray, (0, 0), 1.0).astype(np.float32)
-    return LineEvidence(strength, pixels, field_mask, distance, normal, sides)
+    return LineEvidence(strength, pixels, field_mask, distance, normal, smooth_gray)
 
 
 #: Hough segments shorter than this fraction of the image diagonal are ignored

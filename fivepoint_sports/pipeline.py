@@ -80,6 +80,11 @@ MAX_LOOKS = 4
 #: crops of WC14's crowd 0.01-0.60, those of 27 000 line pixels or more (600-800 ms with the
 #: looks) 0.01-0.12
 MIN_LINE_SHARE = 0.13
+#: ellipses a frame's registration may use: the second is looked for only when the first fits
+#: no court (WC14's 172, the centre circle without the halfway line beside the penalty arc: 69
+#: -> 70 of 70 frames, IoU_part 94.5 -> 95.9 %; using both always cost 50 ms a frame and moved
+#: a frame that fitted, 185, 0.990 -> 0.972)
+MAX_ELLIPSES = 2
 #: the frame size (px) the pixel scales of the detector and the search (ridge widths, match,
 #: support and merge distances, segment lengths) were set at. A frame whose diagonal is more
 #: than :data:`WORKING_RANGE` times shorter or longer is resized to this one's diagonal
@@ -88,7 +93,6 @@ MIN_LINE_SHARE = 0.13
 #: 1024 x 576: 92.6 -> 93.6 %; to 1920 x 1080: 93.6 -> 94.3 % in half the time. This assumes
 #: lines as wide as in a frame resized from a broadcast (a 640 x 360 frame drawn with 3 px
 #: lines loses by the resizing)
-MAX_ELLIPSES = 2
 WORKING_SIZE = (1280, 720)
 #: ... frames within this factor of it are calibrated as they are: resampling gains nothing
 #: there (WC14 at 1536 x 864: 94.8 % as it is, 94.4 % resized; VNL's 1138 x 640: mean point
