@@ -82,18 +82,18 @@ REFINE_COARSE_ITERATIONS = 4
 #: darker or blurred versions of it, 560 frames: IoU_part mean 91.96 -> 92.49 % at 8, 92.31 at
 #: 6, 92.12 at 12; VNL: 10 of the 12 wrong fits put right, one made; 5-10 ms a frame)
 PRESCREEN_K = 8
-#: the matching's two-sided test, in its searches wider than TWO_SIDED_ABOVE_PX: a ridge that
-#: is not this many grey levels brighter than the surface on both sides (a step edge: the foot
-#: of the boards behind a far touchline) counts ONE_SIDED_WEIGHT of itself. On WC14 and its 7
-#: perturbed versions (IoU_part / IoU_whole mean %): no test 95.81 / 85.72; weight 0, 0.3 in
-#: every search 95.92 / 86.98, 96.06 / 87.07 (IoU_part at contrast 1 or 4, weight 0: 96.03,
-#: 95.81). In the narrow searches too it cost the renders of indoor courts (5 seeds, focal median:
-#: volleyball 0.30 -> 0.45 %, basketball 0.17 -> 0.21 %); in the wide ones alone, none of it,
-#: and 96.03 / 86.86 on WC14. Not in grey frames: VNL's points within 8 px went 203 -> 193 of
-#: 206 with it
+#: the matching's two-sided test, in its searches wider than TWO_SIDED_ABOVE_PX (all but the
+#: last, converging one, and the final matches): a ridge that is not this many grey levels
+#: brighter than the surface on both sides (a step edge: the foot of the boards behind a far
+#: touchline) counts ONE_SIDED_WEIGHT of itself. On WC14 and its 7 perturbed versions (IoU_part
+#: / IoU_whole mean %): no test 95.81 / 85.72; this 96.05 / 87.03 (wider than 6 px only: 96.03
+#: / 86.86). In every search, weight 0 gave 95.92 / 86.98 and 0.3 96.06 / 87.07, but the last
+#: search's test cost the renders of indoor courts (5 seeds, focal median: volleyball 0.30 ->
+#: 0.45 %, basketball 0.17 -> 0.21 %; without it there, 0.32 % and 0.16 %). Not in grey frames:
+#: VNL's points within 8 px went 203 -> 193 of 206 with it
 PEAK_SIDE_CONTRAST = 2.0
 ONE_SIDED_WEIGHT = 0.3
-TWO_SIDED_ABOVE_PX = 6.0
+TWO_SIDED_ABOVE_PX = 3.0
 
 
 @dataclass(frozen=True)
@@ -601,7 +601,8 @@ def match_samples(camera: Camera, evidence: LineEvidence, model: ModelLines,
     ``search_px``, the ridge's maximum. In a colour frame's wide searches (above
     :data:`TWO_SIDED_ABOVE_PX`) the ridge where it is not brighter than the surface on both
     sides counts :data:`ONE_SIDED_WEIGHT` of itself: a step edge beside a faint line must not
-    draw the line to it; the narrow searches, which start on the line, keep the plain ridge."""
+    draw the line to it; the last, narrow search, which starts on the line, keeps the plain
+    ridge."""
     m = int(math.ceil(search_px))
     idx, uv, normal = project_samples(camera, model, evidence.shape, m)
     profile = across(evidence.ridge, uv, normal, m)
