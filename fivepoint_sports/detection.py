@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
 import cv2
@@ -501,8 +502,9 @@ VP_MIN_GAP = 0.05
 FAMILY_SEPARATION_DEG = 5.0
 #: a line whose pixels lie (median) farther than this (px) outside the playing surface, in the
 #: margin its mask is grown by, is a court line only with the surface's colour on both sides:
-#: on WC14, 29 of the 152 lines in the families that are no court line's (by the GT) and 1 of
-#: the 362 court lines lie farther out (a goal line, frame 155)
+#: of the lines in WC14's families (this detector, labelled by the GT within 6 px), 29 of the
+#: 152 that are no court line's and 1 of the 362 court lines lie farther out (a goal line,
+#: frame 155)
 MAX_OUTSIDE_PX = 8.0
 #: ... each side's colour within this (a, b) distance of the surface's: that goal line is, 28 of
 #: the 29 other lines are not
@@ -698,7 +700,7 @@ def lines_on_surface(lines: list[ImageLine], evidence: LineEvidence,
     of the boards behind a far touchline; a court line there (a goal line in the thin strip of
     grass before the boards, which the mask's hull leaves out) has the surface on both sides.
     A grey frame keeps all its lines (no colour to tell)."""
-    if image.ndim == 2 or _is_grey(image) or not lines:
+    if image.ndim == 2 or _is_grey(image) or not lines or not evidence.field.any():
         return list(lines)
     h, w = evidence.shape
     margin = surface_margin(evidence.shape)
@@ -976,10 +978,11 @@ def ellipse_pixels(ellipse: ImageEllipse, evidence: LineEvidence, tol_px: float 
 
 
 def detect_ellipses(evidence: LineEvidence, lines: list[ImageLine], count: int,
-                    tol_px: float = 2.0, found: list[ImageEllipse] = ()) -> list[ImageEllipse]:
-    """Up to ``count`` ellipses, best-supported first (:func:`detect_ellipse`), after those
-    ``found`` already: each next one among the line pixels the ones before do not hold (the
-    centre circle, then a penalty arc)."""
+                    tol_px: float = 2.0, found: Sequence[ImageEllipse] = ()
+                    ) -> list[ImageEllipse]:
+    """Up to ``count`` ellipses (:func:`detect_ellipse`), after those ``found`` already: each
+    the best-supported among the line pixels the ones before do not hold (the centre circle,
+    then a penalty arc)."""
     found = list(found)
     free = evidence.pixels.copy()
 

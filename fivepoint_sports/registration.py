@@ -92,7 +92,10 @@ PRESCREEN_K = 8
 #: 0.45 %, basketball 0.17 -> 0.21 %; without it there, 0.32 % and 0.16 %). Not in grey frames:
 #: VNL's points within 8 px went 203 -> 193 of 206 with it
 PEAK_SIDE_CONTRAST = 2.0
+#: ... what such a ridge counts of itself (it must still reach the match's ridge floor so)
 ONE_SIDED_WEIGHT = 0.3
+#: ... in searches wider than this (px): the refinement's last level and the final matches keep
+#: the plain ridge
 TWO_SIDED_ABOVE_PX = 3.0
 
 
@@ -584,9 +587,10 @@ def profile_peaks(profile: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarr
 def brighter_on_both_sides(gray: np.ndarray, uv: np.ndarray, normal: np.ndarray, reach: int,
                            contrast: float = PEAK_SIDE_CONTRAST) -> np.ndarray:
     """(K, 2 reach + 1) whether each offset along the normals is ``contrast`` grey levels
-    brighter than ``gray`` on both sides, on each side 3, 6 or 9 px away, whichever is darkest
-    (as :func:`~fivepoint_sports.detection.painted_lines` tests a line): a painted line is, a
-    step edge (the boards' foot, a shadow's edge) is not."""
+    brighter than the surface on both sides: on each side than the darkest of ``gray`` 3, 6 and
+    9 px away (a wide line's own pixels are not its side). A painted line is, a step edge (the
+    boards' foot, a shadow's edge) is not; :func:`~fivepoint_sports.detection.painted_lines`
+    tests whole lines so."""
     far = 9
     g = across(gray, uv, normal, reach + far)
     centre = g[:, far:g.shape[1] - far]

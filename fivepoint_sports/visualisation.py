@@ -47,7 +47,7 @@ def draw_points(image: np.ndarray, points: dict[str, tuple[float, float]], colou
 
 def draw_debug(image: np.ndarray, result, court: Court) -> np.ndarray:
     """A 2 x 2 sheet for a person to see why a frame did or did not calibrate: the line pixels
-    and the playing-surface mask; the lines by direction family (and the ellipse); the court
+    and the playing-surface mask; the lines by direction family (and the ellipses); the court
     drawn back with the camera and the matched samples; the keypoints and reference points.
     Drawn at the size the frame was calibrated at (``result.debug["working_scale"]``)."""
     scale = result.debug.get("working_scale", 1.0)

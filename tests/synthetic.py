@@ -14,9 +14,9 @@ from fivepoint_sports.detection import (
     detect_lines,
     group_by_direction,
     line_evidence,
+    lines_on_surface,
     painted_lines,
 )
-from fivepoint_sports.pipeline import MAX_ELLIPSES
 from fivepoint_sports.registration import Registration, circle_chords, model_lines, register_court
 
 
@@ -55,13 +55,14 @@ def draw_frame(court: Court, camera: Camera, size: tuple[int, int] = (1280, 720)
 
 def court_candidates(image: np.ndarray, court: Court) -> list[Registration]:
     """The candidate cameras ``register_court`` finds in a frame, from its line evidence, lines,
-    their families and the court's circle (when it has one), as the pipeline makes them."""
+    their families and the court's first ellipse (when it has a circle), as the pipeline's first
+    registration makes them."""
     evidence = line_evidence(image, court)
     lines = detect_lines(evidence)
-    families = group_by_direction(painted_lines(lines, image),
+    families = group_by_direction(painted_lines(lines_on_surface(lines, evidence, image), image),
                                   image_diagonal=float(np.hypot(*image.shape[:2])))
     model = model_lines(court)
-    ellipses = detect_ellipses(evidence, lines, MAX_ELLIPSES) if circle_chords(court, model) else []
+    ellipses = detect_ellipses(evidence, lines, 1) if circle_chords(court, model) else []
     h, w = image.shape[:2]
     return register_court(evidence, families, court, np.array([w / 2.0, h / 2.0]), model,
                           ellipses=ellipses)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from dataclasses import replace
 
 import cv2
 import numpy as np
@@ -25,6 +26,7 @@ from fivepoint_sports.detection import (
     lines_on_surface,
     painted_lines,
     ridge_strength,
+    surface_margin,
     surface_mask,
 )
 
@@ -368,6 +370,12 @@ def test_a_boards_lettering_is_not_a_court_line() -> None:
     painted = painted_lines(detect_lines(ev), frame)
     assert sorted(round(ln.midpoint[1]) for ln in painted) == [185, 215, 465]
     kept = lines_on_surface(painted, ev, frame)
+    assert sorted(round(ln.midpoint[1]) for ln in kept) == [215, 465]
+    # a court line on grass that the surface's hull leaves out (as a thin strip of grass before
+    # the boards), 20 px outside it: the surface's colour on both sides keeps it
+    field = np.zeros_like(ev.field)
+    field[235 - surface_margin(ev.shape):] = True
+    kept = lines_on_surface(painted, replace(ev, field=field), frame)
     assert sorted(round(ln.midpoint[1]) for ln in kept) == [215, 465]
     # a grey frame has no colour to tell by: all are kept
     grey = cv2.cvtColor(cv2.cvtColor(frame, cv2.COLOR_BGR2GRAY), cv2.COLOR_GRAY2BGR)

@@ -15,6 +15,7 @@ from fivepoint_sports.registration import (
     _coarse,
     _refine_levels,
     agreed,
+    brighter_on_both_sides,
     circle_hypotheses,
     model_lines,
     refine_camera_to_lines,
@@ -166,6 +167,19 @@ def test_unexplained_support_counts_the_pixels_off_the_court() -> None:
     assert unexplained_support(camera, polylines + [np.zeros((0, 3))], pixels,
                                (720, 1280)) == len(off)
     assert unexplained_support(camera, [], pixels, (720, 1280)) == len(pixels)
+
+
+def test_brighter_on_both_sides_marks_a_line_not_a_step() -> None:
+    # profiles along +u through (100, 25), offsets -5..5: a one-pixel line at +2, then a step
+    # up at +2
+    uv, normal = np.array([[100.0, 25.0]]), np.array([[1.0, 0.0]])
+    line = np.full((50, 200), 100.0, np.float32)
+    line[:, 102] = 120.0
+    assert np.flatnonzero(brighter_on_both_sides(line, uv, normal, 5)[0]).tolist() == [7]
+    step = np.full((50, 200), 100.0, np.float32)
+    step[:, 102:] = 140.0
+    assert not brighter_on_both_sides(step, uv, normal, 5).any()
+    assert brighter_on_both_sides(line, np.zeros((0, 2)), np.zeros((0, 2)), 5).shape == (0, 11)
 
 
 def test_a_faint_touchline_is_matched_before_the_foot_of_the_boards(monkeypatch) -> None:
