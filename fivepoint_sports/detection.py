@@ -159,6 +159,12 @@ def to_gray(image: np.ndarray) -> np.ndarray:
     return cv2.cvtColor(image, cv2.COLOR_BGR2GRAY).astype(np.float32)
 
 
+def smooth_luminance(image: np.ndarray, gray: np.ndarray | None = None) -> np.ndarray:
+    """The frame's float32 luminance (``gray``, when already computed) smoothed at sigma 1 px:
+    what :func:`painted_lines` and the matching's two-sided test compare a line with."""
+    return cv2.GaussianBlur(to_gray(image) if gray is None else gray, (0, 0), 1.0)
+
+
 def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -> np.ndarray:
     """The playing surface: pixels of the frame's dominant surface colour, closed over lines and
     players, as the convex hull of the large components (a court seen in perspective is
@@ -462,7 +468,7 @@ def line_evidence(image: np.ndarray, court: Court | None = None,
     pixels = _non_max_suppression(strength, normal, ys, xs)
     if side_contrast is not None:
         ys, xs = np.nonzero(pixels)
-        smooth = cv2.GaussianBlur(gray, (0, 0), 1.0)
+        smooth = smooth_luminance(image, gray)
         scale = np.asarray(RIDGE_SCALES, np.float32)[which]
         pixels[ys, xs] = darker_on_both_sides(smooth, ys, xs, normal, scale, side_contrast)
     # the frame's own border (and black bars) ring the blur: no court line there
@@ -471,9 +477,8 @@ def line_evidence(image: np.ndarray, court: Court | None = None,
     pixels[:, :b] = pixels[:, -b:] = False
     distance = cv2.distanceTransform((~pixels).astype(np.uint8), cv2.DIST_L2, 3)
     # a grey frame's lines can be as faint as its shade's edges (VNL): no two-sided test there
-    smooth_gray = None if image.ndim == 2 or _is_grey(image) else \
-        cv2.GaussianBlur(gray, (0, 0), 1.0).astype(np.float32)
-    return LineEvidence(strength, pixels, field_mask, distance, normal, smooth_gray)
+    smooth = None if image.ndim == 2 or _is_grey(image) else smooth_luminance(image, gray)
+    return LineEvidence(strength, pixels, field_mask, distance, normal, smooth)
 
 
 #: Hough segments shorter than this fraction of the image diagonal are ignored
@@ -660,19 +665,21 @@ def detect_lines(evidence: LineEvidence, max_lines: int = 24,
     return unique[:max_lines]
 
 
-def painted_lines(lines: list[ImageLine], image: np.ndarray,
-                  contrast: float | None = None) -> list[ImageLine]:
+def painted_lines(lines: list[ImageLine], image: np.ndarray, contrast: float | None = None,
+                  smoothed: np.ndarray | None = None) -> list[ImageLine]:
     """The lines brighter than the surface on both sides (on each side, the median over the
     line's pixels of the grey level above the pixels 3, 6 or 9 px away, whichever is highest,
     at least ``contrast``, default :data:`LINE_SIDE_CONTRAST`): a painted line is, the bright
     side of a shadow's or a board's edge is not. On WC14, all 320 court lines pass and 176 of
     396 other lines (shadow edges among them) fail. 3 px keeps a far touchline just in front of
     the boards, 9 px a 12 px wide line of a close view. A grey frame keeps all its lines: a white
-    line on a light court is 1-4 grey levels above it (VNL), as little as the shade's edge."""
+    line on a light court is 1-4 grey levels above it (VNL), as little as the shade's edge.
+    ``smoothed``: the frame's :func:`smooth_luminance` when already computed
+    (``LineEvidence.gray``)."""
     if image.ndim == 2 or _is_grey(image):
         return list(lines)
     contrast = LINE_SIDE_CONTRAST if contrast is None else contrast
-    gray = cv2.GaussianBlur(to_gray(image), (0, 0), 1.0)
+    gray = smooth_luminance(image) if smoothed is None else smoothed
     h, w = gray.shape
     kept = []
     for ln in lines:

@@ -311,7 +311,8 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
     if evidence.pixels.sum() < 50:
         return done(FrameResult("no_court"))
     lines = detect_lines(evidence, look=look) if lines is None else lines
-    families = group_by_direction(painted_lines(lines_on_surface(lines, evidence, image), image),
+    families = group_by_direction(painted_lines(lines_on_surface(lines, evidence, image), image,
+                                                smoothed=evidence.gray),
                                   image_diagonal=math.hypot(h, w))
     if keep_debug:
         debug["lines"] = lines
