@@ -742,6 +742,17 @@ def lines_on_surface(lines: list[ImageLine], evidence: LineEvidence,
     return kept
 
 
+def court_families(lines: list[ImageLine], evidence: LineEvidence, image: np.ndarray
+                   ) -> tuple[list[ImageLine], list[ImageLine]]:
+    """The two families of a frame's court-line candidates: its lines on the playing surface
+    (:func:`lines_on_surface`) that are painted (:func:`painted_lines`), grouped by vanishing
+    direction (:func:`group_by_direction`) at the frame's diagonal."""
+    h, w = image.shape[:2]
+    painted = painted_lines(lines_on_surface(lines, evidence, image), image,
+                            smoothed=evidence.gray)
+    return group_by_direction(painted, image_diagonal=math.hypot(h, w))
+
+
 def vanishing_point(lines: list[ImageLine]) -> np.ndarray:
     """Least-squares common point (homogeneous, unit norm) of lines, weighted by support."""
     A = np.array([ln.homogeneous for ln in lines]) * np.sqrt([ln.support for ln in lines])[:, None]

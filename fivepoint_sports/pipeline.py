@@ -29,13 +29,11 @@ from .detection import (
     ImageEllipse,
     ImageLine,
     LineEvidence,
+    court_families,
     detect_ellipses,
     detect_lines,
     frame_ridge,
-    group_by_direction,
     line_evidence,
-    lines_on_surface,
-    painted_lines,
 )
 from .errors import DegenerateConfigurationError
 from .posts import fit_features, measure_reference_points, smoothed_gray
@@ -311,9 +309,7 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
     if evidence.pixels.sum() < 50:
         return done(FrameResult("no_court"))
     lines = detect_lines(evidence, look=look) if lines is None else lines
-    families = group_by_direction(painted_lines(lines_on_surface(lines, evidence, image), image,
-                                                smoothed=evidence.gray),
-                                  image_diagonal=math.hypot(h, w))
+    families = court_families(lines, evidence, image)
     if keep_debug:
         debug["lines"] = lines
     circles = bool(circle_chords(court, model))

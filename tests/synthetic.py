@@ -10,12 +10,10 @@ import numpy as np
 from fivepoint_sports.camera import Camera
 from fivepoint_sports.courts import Court
 from fivepoint_sports.detection import (
+    court_families,
     detect_ellipses,
     detect_lines,
-    group_by_direction,
     line_evidence,
-    lines_on_surface,
-    painted_lines,
 )
 from fivepoint_sports.registration import Registration, circle_chords, model_lines, register_court
 
@@ -59,8 +57,7 @@ def court_candidates(image: np.ndarray, court: Court) -> list[Registration]:
     registration makes them."""
     evidence = line_evidence(image, court)
     lines = detect_lines(evidence)
-    families = group_by_direction(painted_lines(lines_on_surface(lines, evidence, image), image),
-                                  image_diagonal=float(np.hypot(*image.shape[:2])))
+    families = court_families(lines, evidence, image)
     model = model_lines(court)
     ellipses = detect_ellipses(evidence, lines, 1) if circle_chords(court, model) else []
     h, w = image.shape[:2]
