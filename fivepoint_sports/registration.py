@@ -5,7 +5,8 @@ Hypotheses pair two image lines of each direction family with two court lines of
 direction (lines of constant y, lines of constant x): their four crossings give a homography.
 Geometrically impossible ones are pruned before any image lookup: a mirrored view, a focal
 length the orthogonality of r1 and r2 (principal point known, square pixels) cannot explain or
-that is out of range, a camera below the ground or too far. The rest are scored by how well the
+that is out of range, a camera below the ground, too far, or low over the court (nothing
+stands on it; a cable camera flies high). The rest are scored by how well the
 projected model explains the line pixels (samples on every court line, straight or curved, near a
 line pixel count for; samples on the playing surface far from any line pixel count against).
 The best few are refined: model samples are projected, the ridge's maximum is found along each
@@ -44,6 +45,12 @@ FOCAL_RANGE = (0.25, 20.0)
 #: plausible camera heights (m) and distances from the court centre (in court lengths)
 HEIGHT_RANGE = (0.5, 120.0)
 MAX_DISTANCE = 4.0
+#: nothing stands on the court: a camera above it (within this margin, m, of its outline) flies,
+#: higher than OVER_COURT_MIN_HEIGHT court lengths (a cable camera). WC14's 70 cameras stand
+#: 14-67 m outside a touchline; two wrong fits stood on the pitch (172 under gamma 0.9 at
+#: 1.6 m, 182 under a 1 px blur 15 m above it)
+OVER_COURT_MARGIN_M = 1.0
+OVER_COURT_MIN_HEIGHT = 0.25
 #: plausible roll (deg): broadcast cameras keep the horizon nearly level
 MAX_ROLL_DEG = 20.0
 #: a sample counts as explained within this many pixels of a line pixel, as missed beyond twice
@@ -423,6 +430,9 @@ def plausible(Hs: np.ndarray, principal_point: np.ndarray, image_size: tuple[int
         dist = np.hypot(*ground)
         seen = (t[:, 2] > 0) & (height >= HEIGHT_RANGE[0]) & (height <= HEIGHT_RANGE[1])
         seen &= dist <= MAX_DISTANCE * max(court.length, court.width)
+        over = ((np.abs(ground[0]) < court.half_length + OVER_COURT_MARGIN_M) &
+                (np.abs(ground[1]) < court.half_width + OVER_COURT_MARGIN_M))
+        seen &= ~over | (height >= OVER_COURT_MIN_HEIGHT * court.length)
         # a broadcast camera looks down at the court with a nearly level horizon:
         # world up in camera axes is r3 = (sin p sin r, -sin p cos r, -cos p)
         roll = np.degrees(np.arctan2(r3[:, 0], -r3[:, 1]))

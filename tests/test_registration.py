@@ -18,6 +18,7 @@ from fivepoint_sports.registration import (
     brighter_on_both_sides,
     circle_hypotheses,
     model_lines,
+    plausible,
     refine_camera_to_lines,
     ridge_floor,
     score_hypotheses,
@@ -216,3 +217,19 @@ def test_a_faint_touchline_is_matched_before_the_foot_of_the_boards(monkeypatch)
     # a grey frame's lines can be as faint as its edges: no test there
     grey = cv2.cvtColor(np.clip(img, 0, 255).astype(np.uint8), cv2.COLOR_BGR2GRAY)
     assert evidence.gray is not None and line_evidence(grey, court).gray is None
+
+
+@pytest.mark.parametrize("centre, ok", [
+    ((0.0, -70.0, 18.0), True),     # the main camera, high in the stand
+    ((-50.0, -36.5, 6.0), True),    # low beside the touchline, 1.5 m off the pitch
+    ((-3.7, -33.8, 6.6), False),    # on the touchline (a look-alike with the families swapped)
+    ((-13.3, 6.0, 1.6), False),     # on the pitch at a player's height
+    ((-42.3, 8.1, 14.8), False),    # over the pitch, below a cable camera
+    ((-20.0, 5.0, 30.0), True),     # a cable camera over the pitch
+])
+def test_a_camera_over_the_court_must_fly(centre: tuple[float, float, float], ok: bool) -> None:
+    court = load_court("soccer")
+    camera = Camera.look_at(centre, [centre[0] + 15.0, 0.0, 0.0], 1500.0, [640.0, 360.0])
+    H = camera.homography
+    assert plausible(H[None], np.array([640.0, 360.0]), (1280, 720), court)[0] == ok
+
