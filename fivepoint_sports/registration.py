@@ -104,6 +104,11 @@ ONE_SIDED_WEIGHT = 0.3
 #: ... in searches wider than this (px): the refinement's last level and the final matches keep
 #: the plain ridge
 TWO_SIDED_ABOVE_PX = 3.0
+#: the chosen hypotheses are also refined from where they stand with these searches only (WC14
+#: and its 7 perturbed versions, IoU_part / IoU_whole mean %: 96.05 / 87.03 -> 96.16 / 87.65,
+#: focal median 3.89 -> 3.69 %; 20-30 ms a frame). Without OVER_COURT_MIN_HEIGHT, a
+#: narrow start of 182 under noise kept a camera on the touchline with the families swapped
+NARROW_SCHEDULE: tuple[float, ...] = (6.0, 3.0)
 
 
 @dataclass(frozen=True)
@@ -677,7 +682,8 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     """Cameras that explain the line pixels, best first (empty when no hypothesis survives):
     the ``top_k`` best hypotheses (after the first level of the refinement for the
     :data:`PRESCREEN_K` best) and the :data:`CIRCLE_REFINE` best hypotheses of each ellipse,
-    each refined, implausible refined cameras dropped and near-duplicates merged."""
+    each refined, the ``top_k`` also with the :data:`NARROW_SCHEDULE` only, implausible refined
+    cameras dropped and near-duplicates merged."""
     model = model or model_lines(court)
     h, w = evidence.shape
     Hs = [enumerate_hypotheses(families[0], families[1], model)]
@@ -726,13 +732,16 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     # best PRESCREEN_K take the first, widest level of the refinement and are ranked again;
     # the best top_k of them, and the circle's best, go on through the other levels
 
-    def first_level(H0: np.ndarray) -> tuple[Camera, bool] | None:
+    def refined(H0: np.ndarray, schedule: tuple[float, ...], converge: bool = True
+                ) -> tuple[Camera, bool] | None:
         try:
             cam = camera_from_homography(H0, principal_point, (w, h))
         except DegenerateConfigurationError:
             return None
-        return _refine_levels(cam, evidence, model, min_ridge, REFINE_SCHEDULE[:1],
-                              converge=False)
+        return _refine_levels(cam, evidence, model, min_ridge, schedule, converge)
+
+    def first_level(H0: np.ndarray) -> tuple[Camera, bool] | None:
+        return refined(H0, REFINE_SCHEDULE[:1], converge=False)
 
     ranked = Hs[np.argsort(-scores)[:max(PRESCREEN_K, top_k)]]
     first = {k: st for k in _distinct(ranked, court) if (st := first_level(ranked[k]))}
@@ -747,7 +756,16 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         st = first[chosen[k]] if k < len(chosen) else first_level(pool[k])
         if st is not None:
             starts.append(st)
-    for cam, going in starts:
+    # the widest search can drag a hypothesis that stands on a faint line to a stronger ridge
+    # beside it that no image line shows (the boards' lettering behind a far touchline): the
+    # chosen also start from where they stand, with the narrow searches only, and count if
+    # they beat every camera found before them (a near twin of one would only compete with it
+    # in the pipeline's test of the objects)
+    n_wide = len(starts)
+    for k in chosen if NARROW_SCHEDULE else ():
+        if (st := refined(ranked[k], NARROW_SCHEDULE)) is not None and st[1]:
+            starts.append((st[0], False))
+    for i, (cam, going) in enumerate(starts):
         if going:
             cam, _ = _refine_levels(cam, evidence, model, min_ridge, REFINE_SCHEDULE[1:])
         cam = canonical_camera(cam, court)  # the matches in the reported frame too
@@ -762,6 +780,8 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         final = float(judged(cam.homography[None])[0])
         final -= UNEXPLAINED_PENALTY * unexplained_support(cam, polylines, support,
                                                            evidence.shape)
+        if i >= n_wide and found and final <= max(r.score for r in found):
+            continue
         matches = match_samples(cam, evidence, model, REFINE_SCHEDULE[-1], min_ridge)
         found.append(Registration(cam, final, matches, n_all, n_plausible))
     return sorted(found, key=lambda r: -r.score)

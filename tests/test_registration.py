@@ -233,3 +233,39 @@ def test_a_camera_over_the_court_must_fly(centre: tuple[float, float, float], ok
     H = camera.homography
     assert plausible(H[None], np.array([640.0, 360.0]), (1280, 720), court)[0] == ok
 
+
+def test_a_hypothesis_on_a_faint_touchline_is_not_dragged_to_a_dotted_trim(monkeypatch) -> None:
+    # the halfway line, the centre circle and a far touchline at half its contrast; 14 px
+    # behind it the dark boards with a dotted bright trim at their foot: too broken to be a
+    # line of its own, but a ridge the refinement's widest search takes for the touchline
+    import fivepoint_sports.registration as registration
+
+    court = load_court("soccer")
+    truth = Camera.look_at([8.0, -80.0, 18.0], [10.0, 8.0, 0.0], 2600.0, [640.0, 360.0], -0.6)
+    surface = np.array((60, 125, 70), np.float32)
+    img = draw_frame(court, truth, surface=(60, 125, 70), line_px=1, noise=0.0)
+    img = img.astype(np.float32)
+    model = model_lines(court)
+    far = [line.name for line in court.lines].index("far_touchline")
+    uv = truth.project(model.samples[model.line_index == far])
+    uv = uv[(uv[:, 0] > 10) & (uv[:, 0] < 1270)]
+    top = [[uv[-1, 0], 0], [uv[0, 0], 0]]
+    band = np.zeros(img.shape[:2], np.uint8)
+    cv2.fillPoly(band, [np.vstack([uv + [0, 12], top]).astype(np.int32)], 1)
+    img[band > 0] = surface + 0.5 * (img[band > 0] - surface)
+    foot = uv - [0, 14]
+    cv2.fillPoly(img, [np.vstack([foot, top]).astype(np.int32)], (20, 20, 20))
+    t = np.linspace(0.0, 1.0, 2000)
+    s = np.linspace(0.0, 1.0, len(foot))
+    trim = np.column_stack([np.interp(t, s, foot[:, 0]), np.interp(t, s, foot[:, 1])])
+    for k in range(0, len(trim) - 1, 6):  # dashes of about 2 px, as long gaps
+        cv2.polylines(img, [trim[k:k + 3].astype(np.int32)], False, (200, 200, 200), 2)
+    img += np.random.default_rng(0).normal(0, 2.0, img.shape)
+    img = np.clip(img, 0, 255).astype(np.uint8)
+
+    def focal_error() -> float:
+        return abs(court_candidates(img, court)[0].camera.focal_px / truth.focal_px - 1)
+
+    assert focal_error() < 0.005
+    monkeypatch.setattr(registration, "NARROW_SCHEDULE", ())  # every start from the widest
+    assert focal_error() > 0.2
