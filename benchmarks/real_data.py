@@ -286,6 +286,8 @@ class FrameOutcome:
     rotation_deg: float = float("nan")
     kp_errors: list[float] = field(default_factory=list)
     reproj_errors: list[float] = field(default_factory=list)
+    #: |error| / reported std of focal, cam x, y, z, pan, tilt, roll (NaN without a std)
+    z: np.ndarray = field(default_factory=lambda: np.full(7, np.nan))
 
     @property
     def ok(self) -> bool:
@@ -323,6 +325,22 @@ def score_camera(out: FrameOutcome, truth: Truth) -> None:
         e = camera_errors(out.camera, truth.camera)
         out.focal_rel, out.position_m, out.rotation_deg = (e["focal_rel"], e["position_m"],
                                                            e["rotation_deg"])
+        out.z = std_ratios(out.camera, truth.camera, getattr(out.result, "std", {}))
+
+
+#: the keys of FrameResult.std, in the order of FrameOutcome.z
+STD_KEYS = ("focal_px", "cam_x", "cam_y", "cam_z", "pan_deg", "tilt_deg", "roll_deg")
+
+
+def std_ratios(est: Camera, truth: Camera, std: dict[str, float]) -> np.ndarray:
+    """|estimate - truth| / reported std of focal, centre x, y, z, pan, tilt, roll (NaN where
+    no std is reported)."""
+    angles = (np.array(est.angles_deg) - np.array(truth.angles_deg) + 180.0) % 360.0 - 180.0
+    err = np.abs(np.concatenate([[est.focal_px - truth.focal_px], est.centre - truth.centre,
+                                 angles]))
+    sd = np.array([std.get(k, np.nan) for k in STD_KEYS], float)
+    with np.errstate(all="ignore"):
+        return np.where(sd > 0, err / sd, np.nan)
 
 
 def predicted_pixels(out: FrameOutcome, points_m: dict[str, tuple[float, float, float]]
@@ -720,6 +738,7 @@ def wc14_rows(name: str, outs: list[FrameOutcome], with_time: bool) -> list[Row]
                     "-" if s.n == 0 else f"{_pct(s.median, 2)} / {_pct(s.mean, 2)} (n={s.n})",
                     f"<= {100 * TARGETS['wc14_focal']:g} % (median)",
                     _check(s.median, TARGETS["wc14_focal"], False) if s.n else None))
+    rows.append(coverage_row(name, outs, "derived camera (itself uncertain)"))
     if with_time:
         rows.append(time_row(name, outs, "1280x720", True))
     return rows
@@ -804,8 +823,25 @@ def render_rows(sport: str, outs: list[FrameOutcome]) -> list[Row]:
     rows.append(Row(name, "rotation error median (deg)", "-" if r.n == 0 else f"{r.median:.3f}",
                     f"<= {TARGETS['render_rotation']:g}",
                     _check(r.median, TARGETS["render_rotation"], False)))
+    rows.append(coverage_row(name, outs))
     rows.append(time_row(name, outs, f"{RENDER_SIZE[0]}x{RENDER_SIZE[1]}", True))
     return rows
+
+
+def coverage_row(name: str, outs: list[FrameOutcome], what: str = "truth") -> Row:
+    """How often the truth lies within 1 and 2 reported std (68 and 95 % for honest error
+    bars, Gaussian errors): of the focal length, the centre's axes, the angles."""
+    z = np.array([o.z for o in outs if o.ok and np.isfinite(o.z).any()]).reshape(-1, 7)
+    if not len(z):
+        return Row(name, f"error bars: {what} within 1 / 2 std", "-")
+    parts = []
+    for label, cols in (("focal", [0]), ("centre", [1, 2, 3]), ("angles", [4, 5, 6])):
+        v = z[:, cols].ravel()
+        v = v[np.isfinite(v)]
+        parts.append(f"{label} {100 * np.mean(v < 1):.0f} / {100 * np.mean(v < 2):.0f} %"
+                     if len(v) else f"{label} -")
+    return Row(name, f"error bars: {what} within 1 / 2 std (68 / 95 if honest)",
+               f"{', '.join(parts)} (n={len(z)})")
 
 
 def plain_table(rows: list[Row]) -> str:

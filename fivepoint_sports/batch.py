@@ -200,6 +200,12 @@ def calibrate_inputs(inputs: list[str], court: Court, *, principal_point: np.nda
 
 
 # -- rows as plain data ----------------------------------------------------------------------------
+#: the CSV's columns of the standard deviations (FrameResult.std): focal (px), centre (m),
+#: pan, tilt and roll (deg)
+STD_COLUMNS = ("std_focal_px", "std_cam_x", "std_cam_y", "std_cam_z", "std_pan_deg",
+               "std_tilt_deg", "std_roll_deg")
+
+
 @dataclass
 class FrameRecord:
     """A frame's CSV row as plain, picklable data (what a worker sends back), with what the
@@ -220,6 +226,7 @@ class FrameRecord:
     keypoints: dict[str, tuple[float, float]] = field(default_factory=dict)
     reference_points: dict[str, tuple[float, float]] = field(default_factory=dict)
     image_size: tuple[int, int] | None = None
+    std: dict[str, float] = field(default_factory=dict)
 
     @classmethod
     def of(cls, frame: Frame, result: FrameResult | None) -> FrameRecord:
@@ -230,7 +237,7 @@ class FrameRecord:
                    None if result.camera is None else result.camera.to_dict(), result.method,
                    result.reproj_rms_px, result.n_points, round(result.matched_fraction, 4),
                    round(1e3 * result.time_s, 1), dict(result.keypoints),
-                   dict(result.reference_points), size)
+                   dict(result.reference_points), size, dict(result.std))
 
     def camera_object(self) -> Camera | None:
         """The camera, bit for bit the one calibrated."""
@@ -245,19 +252,19 @@ class FrameRecord:
         """A FrameResult without the debug evidence, e.g. for the recording."""
         return FrameResult(self.status, self.camera_object(), self.method, dict(self.keypoints),
                            dict(self.reference_points), self.reproj_rms_px,
-                           self.matched_fraction, self.time_ms / 1e3)
+                           self.matched_fraction, self.time_ms / 1e3, std=dict(self.std))
 
     def csv_fields(self) -> dict[str, Any]:
         """Keyword arguments of :meth:`CameraCsvWriter.write
         <fivepoint_sports.export.CameraCsvWriter.write>` (extra columns ``method``,
-        ``matched_fraction``, ``time_ms``)."""
+        ``matched_fraction``, ``time_ms`` and the :data:`STD_COLUMNS`)."""
         if self.error:
             return {"source": self.source, "frame": self.frame, "status": self.error}
         return {"source": self.source, "frame": self.frame, "time_s": self.time_s,
                 "status": self.status, "camera": self.camera_object(),
                 "reproj_rms_px": self.reproj_rms_px, "n_points": self.n_points,
                 "method": self.method, "matched_fraction": self.matched_fraction,
-                "time_ms": self.time_ms}
+                "time_ms": self.time_ms, **{f"std_{k}": v for k, v in self.std.items()}}
 
 
 def debug_picture(debug_dir: str | Path, frame: Frame, result: FrameResult,

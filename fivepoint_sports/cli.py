@@ -235,6 +235,7 @@ def calibrate(
 
     from .batch import (
         DEFAULT_CHUNK_FRAMES,
+        STD_COLUMNS,
         FrameRecord,
         InOrder,
         ParallelError,
@@ -281,7 +282,7 @@ def calibrate(
     counts: dict[str, int] = {}
     bad_inputs = 0
     failed_chunks = 0
-    extra = ["method", "matched_fraction", "time_ms"]
+    extra = ["method", "matched_fraction", "time_ms", *STD_COLUMNS]
     recording = None
     total = total_expected(chunks)
     progress = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),

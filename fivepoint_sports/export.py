@@ -82,6 +82,10 @@ class CameraCsvWriter:
     def __enter__(self) -> CameraCsvWriter:
         if self._append:
             _drop_partial_last_line(self.path)
+            with open(self.path, newline="") as fh:  # go on with the file's own columns
+                header = next(csv.reader(fh), None)
+            if header:
+                self.columns = header
         self._file = open(self.path, "a" if self._append else "w", newline="")  # noqa: SIM115
         self._writer = csv.DictWriter(self._file, fieldnames=self.columns, extrasaction="ignore")
         if not self._append:

@@ -37,7 +37,7 @@ from .detection import (
 )
 from .errors import DegenerateConfigurationError
 from .posts import fit_features, measure_reference_points, smoothed_gray
-from .refinement import refine_point_to_line
+from .refinement import angle_std_deg, line_fit_covariance, refine_point_to_line
 from .registration import (
     LineMatches,
     ModelLines,
@@ -118,7 +118,9 @@ class FrameResult:
     explains them; ``bad_image``); ``method`` ``five_point`` (an off-plane point was measured) or
     ``homography`` (ground lines only); ``keypoints`` and ``reference_points`` are the named
     ground and off-plane points found (pixels); ``reproj_rms_px`` the RMS distance of the
-    matched line samples (and points) to the image evidence.
+    matched line samples (and points) to the image evidence; ``std`` the standard deviations
+    of the camera from the line samples (:func:`line_fit_std`: ``focal_px``, ``cam_x`` ..
+    ``cam_z`` in m, ``pan_deg``, ``tilt_deg``, ``roll_deg``), empty when they cannot fix it.
     """
 
     status: str
@@ -130,6 +132,7 @@ class FrameResult:
     matched_fraction: float = 0.0
     time_s: float = 0.0
     debug: dict[str, Any] = field(default_factory=dict, repr=False)
+    std: dict[str, float] = field(default_factory=dict)
 
     @property
     def ok(self) -> bool:
@@ -171,6 +174,28 @@ def confirmed_keypoints(camera: Camera, matches: LineMatches, court: Court,
         if lines_near >= (1 if court.point_kinds[name] == "end" else 2):
             out[name] = (float(p[0]), float(p[1]))
     return out
+
+
+#: what the line fit's own standard deviations miss on real frames (a court a little off the
+#: model's, the lens, the principal point, a neighbouring fit as good), as a factor on them.
+#: Measured: against WC14's derived cameras (fit < 3 px, themselves uncertain) the median
+#: |error| / std is 2.7 (focal), 3.6 (centre), 2.7 (angles), against 0.67 for honest Gaussian
+#: bars; VNL's annotated points, held out, lie a median 4.2 of the std predicted along their
+#: error from the camera (1.18 if honest): factors 4.0, 5.3, 4.0 and 3.6
+REAL_ERROR_FACTOR = 4.0
+
+
+def line_fit_std(camera: Camera, matches: LineMatches, fix_centre: bool = False
+                 ) -> dict[str, float]:
+    """Standard deviations of a camera fitted to its line matches (focal px, centre m,
+    pan/tilt/roll deg): those of the fit, errors shared along a line included
+    (:func:`~fivepoint_sports.refinement.line_fit_covariance`), times
+    :data:`REAL_ERROR_FACTOR`; empty when the matches cannot fix the camera."""
+    cov = line_fit_covariance(camera, matches.world, matches.image, matches.normals,
+                              matches.line_index, fix_centre=fix_centre)
+    if cov is None:
+        return {}
+    return angle_std_deg(camera.with_stats(None, REAL_ERROR_FACTOR ** 2 * cov))
 
 
 def _residual_rms(camera: Camera, matches: LineMatches) -> float:
@@ -254,6 +279,8 @@ def to_frame_pixels(result: FrameResult, scale: float, keep_debug: bool = False)
     result.reference_points = resized_points(result.reference_points, back)
     if result.reproj_rms_px is not None:
         result.reproj_rms_px *= back
+    if "focal_px" in result.std:
+        result.std = {**result.std, "focal_px": result.std["focal_px"] * back}
     if keep_debug:
         result.debug["working_scale"] = scale
 
@@ -354,7 +381,7 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
     if keep_debug:
         debug["matches"] = matches
     return done(FrameResult("ok", camera, method, keypoints, refs, _residual_rms(camera, matches),
-                            fraction))
+                            fraction, std=line_fit_std(camera, matches)))
 
 
 def _registered(evidence: LineEvidence, families: tuple[list[ImageLine], list[ImageLine]],

@@ -298,3 +298,58 @@ def refine_point_to_line(camera: Camera, world_points: Any, image_points: Any, n
             break
     U, _, Vt = np.linalg.svd(R)
     return Camera(f, U @ Vt, C, pp)
+
+
+
+#: the least error (px) a whole line's samples share: the paint a little off the model's line,
+#: a blurred or bent stretch. Measured on WC14: over the 31 frames with 10 or more court lines
+#: matched, the between-line variance of the residuals averages 0.68 px^2 (0.83 px), the
+#: within-line noise 0.72 px
+LINE_ERROR_PX = 0.75
+
+
+def line_fit_covariance(camera: Camera, world_points: Any, image_points: Any, normals: Any,
+                        line_index: Any, *, inlier_px: float = 3.0, fix_centre: bool = False,
+                        line_error_px: float = LINE_ERROR_PX) -> np.ndarray | None:
+    """Covariance (7 x 7, in the order of :data:`PARAMETERS`) of a camera fitted to line samples
+    (as by :func:`refine_point_to_line`), with errors shared along each line: the residuals
+    are modelled as a per-line offset (variance ``sa2``) plus independent noise (``se2``), so
+    ``cov = se2 B + sa2 B (sum_l S_l S_l^T) B`` with ``B = (J^T J)^-1`` and ``S_l`` the sum of
+    the Jacobian rows of line ``l``. ``se2`` is the within-line variance of the residuals;
+    ``sa2`` the between-line one where the lines outnumber the parameters by 3, never below
+    ``line_error_px`` squared. Samples farther than ``inlier_px`` from their line are left
+    out; ``fix_centre``: C is known (zero rows and columns). None when the samples cannot fix
+    the camera."""
+    X = np.asarray(world_points, float).reshape(-1, 3)
+    x = np.asarray(image_points, float).reshape(-1, 2)
+    n = np.asarray(normals, float).reshape(-1, 2)
+    lines = np.asarray(line_index).reshape(-1)
+    e, J, _ = line_residuals_and_jacobian(camera.focal_px, camera.R, camera.centre,
+                                          camera.principal_point, x, X, n)
+    k = 4 if fix_centre else 7
+    keep = np.abs(e) <= inlier_px
+    e, J, lines = e[keep], J[keep, :k], lines[keep]
+    if len(e) <= k:
+        return None
+    _, group = np.unique(lines, return_inverse=True)
+    group = group.reshape(-1)
+    n_lines = int(group.max()) + 1
+    count = np.bincount(group)
+    mean = np.bincount(group, e) / count
+    se2 = float(np.sum((e - mean[group]) ** 2)) / max(len(e) - n_lines, 1)
+    sa2 = line_error_px ** 2
+    if n_lines >= k + 3:  # the fit absorbs k of the lines' offsets
+        sa2 = max(sa2, (float(np.sum(count * mean ** 2)) / (n_lines - k) - se2) /
+                  float(count.mean()))
+    S = np.zeros((n_lines, k))
+    np.add.at(S, group, J)
+    try:
+        B = np.linalg.inv(J.T @ J)
+    except np.linalg.LinAlgError:
+        return None
+    block = se2 * B + sa2 * B @ (S.T @ S) @ B
+    if not np.all(np.diag(block) > 0):  # as good as singular: some parameter is not fixed
+        return None
+    cov = np.zeros((7, 7))
+    cov[:k, :k] = block
+    return cov

@@ -26,6 +26,7 @@ from .pipeline import (
     calibrate_image,
     confirmed_keypoints,
     frame_principal_point,
+    line_fit_std,
     to_frame_pixels,
     to_working_size,
     working_scale,
@@ -197,4 +198,5 @@ class Tracker:
         e = e[np.abs(e) <= 3.0]
         rms = float(np.sqrt(np.mean(e * e))) if len(e) else math.nan
         keypoints = confirmed_keypoints(cam, matches, self.court, (w, h))
-        return FrameResult("ok", cam, method, keypoints, {}, rms, fraction)
+        return FrameResult("ok", cam, method, keypoints, {}, rms, fraction,
+                           std=line_fit_std(cam, matches, fix_centre=method == "tracked_fixed"))

@@ -51,3 +51,17 @@ def test_append_keeps_the_rows_and_writes_no_second_header(tmp_path: Path) -> No
 def test_writer_outside_a_with_block_refuses() -> None:
     with pytest.raises(RuntimeError, match="context manager"):
         CameraCsvWriter("unused.csv").write(source="a", frame=0)
+
+
+def test_appending_keeps_the_file_s_own_columns(tmp_path: Path) -> None:
+    # a run resumed on a CSV an earlier version wrote, with fewer extra columns: the new rows
+    # follow the file's header (what it has no column for is left out)
+    path = tmp_path / "cams.csv"
+    with CameraCsvWriter(path, extra_columns=["method"]) as out:
+        out.write(source="a.jpg", frame=0, camera=CAM, method="homography")
+    with CameraCsvWriter(path, extra_columns=["method", "std_focal_px"], append=True) as out:
+        out.write(source="b.jpg", frame=0, camera=CAM, method="five_point", std_focal_px=3.5)
+    with open(path, newline="") as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0] == [*CSV_COLUMNS, "method"] and all(len(r) == len(rows[0]) for r in rows)
+    assert read_camera_csv(path)[1]["method"] == "five_point"

@@ -14,6 +14,7 @@ from synthetic import court_candidates, draw_frame
 from typer.testing import CliRunner
 
 from fivepoint_sports import Camera, load_court
+from fivepoint_sports.batch import STD_COLUMNS
 from fivepoint_sports.cli import app
 from fivepoint_sports.pipeline import calibrate_image
 from fivepoint_sports.registration import canonical_camera
@@ -115,7 +116,12 @@ def test_calibrate_command(tmp_path: Path) -> None:
     assert rows["a.png"]["status"] == "ok"
     assert float(rows["a.png"]["focal_px"]) == pytest.approx(truth.focal_px, rel=0.01)
     assert rows["a.png"]["method"] in ("homography", "five_point")
+    # the error bars: the truth within two of them
+    std = float(rows["a.png"]["std_focal_px"])
+    assert 0 < std and abs(float(rows["a.png"]["focal_px"]) - truth.focal_px) < 2 * std
+    assert all(float(rows["a.png"][c]) > 0 for c in STD_COLUMNS)
     assert rows["broken.jpg"]["status"] == "unreadable" and rows["broken.jpg"]["focal_px"] == ""
+    assert rows["broken.jpg"]["std_focal_px"] == ""
     assert rows["missing.png"]["status"] == "missing"
     assert (debug / "a.jpg").exists()
 

@@ -11,7 +11,9 @@ from scipy.optimize import least_squares
 from fivepoint_sports import Camera, solve_five_point
 from fivepoint_sports.refinement import (
     angle_std_deg,
+    line_fit_covariance,
     refine,
+    refine_point_to_line,
     residuals_and_jacobian,
     rodrigues,
 )
@@ -117,3 +119,63 @@ def test_bad_input(x: np.ndarray, X: np.ndarray, message: str) -> None:
 def test_angle_std_needs_a_covariance() -> None:
     with pytest.raises(ValueError, match="refine"):
         angle_std_deg(PAPER)
+
+
+def _line_samples(camera: Camera) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Samples (world, image, normal, line) of five lines along x and five along y, in view."""
+    world, line = [], []
+    for i, y in enumerate((-34.0, -20.0, 0.0, 20.0, 34.0)):
+        xs = np.linspace(-40.0, 40.0, 160)
+        world.append(np.column_stack([xs, np.full_like(xs, y), 0 * xs]))
+        line += [i] * len(xs)
+    for i, x in enumerate((-36.0, -16.0, 0.0, 16.0, 36.0)):
+        ys = np.linspace(-34.0, 34.0, 130)
+        world.append(np.column_stack([np.full_like(ys, x), ys, 0 * ys]))
+        line += [5 + i] * len(ys)
+    X, idx = np.vstack(world), np.array(line)
+    uv = camera.project(X)
+    along = np.where((idx < 5)[:, None], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
+    t = camera.project(X + 0.01 * along) - uv
+    t /= np.linalg.norm(t, axis=1, keepdims=True)
+    seen = (uv[:, 0] > 0) & (uv[:, 0] < 1280) & (uv[:, 1] > 0) & (uv[:, 1] < 720)
+    return X[seen], uv[seen], np.column_stack([-t[:, 1], t[:, 0]])[seen], idx[seen]
+
+
+@pytest.mark.parametrize("line_offset_px, lines", [(0.75, 10), (0.75, 6), (0.0, 10)])
+def test_the_line_fit_covariance_covers_errors_shared_along_a_line(line_offset_px: float,
+                                                                   lines: int) -> None:
+    # each line's samples shifted by one offset (sd line_offset_px) besides their own noise
+    # (0.7 px): the focal length and the centre's errors fall within 1 / 2 std about 68 / 95 %
+    # of the time; without the shared term (as if every sample were independent), far less
+    truth = Camera.look_at([0.0, -60.0, 18.0], [0.0, 0.0, 0.0], 1500.0, [640.0, 360.0])
+    X, uv, n, idx = _line_samples(truth)
+    rng = np.random.default_rng(lines)
+    z, naive = [], []
+    for _ in range(150):
+        half = lines // 2  # of each direction
+        keep = np.isin(idx, np.r_[rng.choice(5, half, replace=False),
+                                  5 + rng.choice(5, half, replace=False)])
+        offset = rng.normal(0.0, line_offset_px, 10)[idx] + rng.normal(0.0, 0.7, len(idx))
+        seen = uv[keep] + offset[keep, None] * n[keep]
+        cam = refine_point_to_line(truth, X[keep], seen, n[keep], max_iterations=30)
+        err = np.abs(np.r_[cam.focal_px - truth.focal_px, cam.centre - truth.centre])
+        for out, floor in ((z, 0.75), (naive, 0.0)):
+            cov = line_fit_covariance(cam, X[keep], seen, n[keep], idx[keep] if floor else
+                                      np.arange(int(keep.sum())), line_error_px=floor)
+            out.append(err / np.sqrt(np.diag(cov)[[0, 4, 5, 6]]))
+    z, naive = np.array(z), np.array(naive)
+    if line_offset_px:
+        assert 0.55 < np.mean(z < 1) < 0.85 and np.mean(z < 2) > 0.9
+        assert np.mean(naive < 2) < 0.6
+    else:  # the floor keeps it on the safe side
+        assert np.mean(z < 1) > 0.9
+
+
+def test_the_line_fit_covariance_needs_samples_that_fix_the_camera() -> None:
+    truth = Camera.look_at([0.0, -60.0, 18.0], [0.0, 0.0, 0.0], 1500.0, [640.0, 360.0])
+    X, uv, n, idx = _line_samples(truth)
+    on_one = idx == 2  # one line cannot fix seven parameters
+    assert line_fit_covariance(truth, X[on_one][:5], uv[on_one][:5], n[on_one][:5],
+                               idx[on_one][:5]) is None
+    cov = line_fit_covariance(truth, X, uv, n, idx, fix_centre=True)
+    assert cov is not None and np.all(cov[4:, :] == 0) and np.all(np.diag(cov)[:4] > 0)
