@@ -738,7 +738,7 @@ def wc14_rows(name: str, outs: list[FrameOutcome], with_time: bool) -> list[Row]
                     "-" if s.n == 0 else f"{_pct(s.median, 2)} / {_pct(s.mean, 2)} (n={s.n})",
                     f"<= {100 * TARGETS['wc14_focal']:g} % (median)",
                     _check(s.median, TARGETS["wc14_focal"], False) if s.n else None))
-    rows.append(coverage_row(name, outs, "derived camera (itself uncertain)"))
+    rows.append(coverage_row(name, outs, "derived camera (uncertain; it set the factor)"))
     if with_time:
         rows.append(time_row(name, outs, "1280x720", True))
     return rows
@@ -832,16 +832,16 @@ def coverage_row(name: str, outs: list[FrameOutcome], what: str = "truth") -> Ro
     """How often the truth lies within 1 and 2 reported std (68 and 95 % for honest error
     bars, Gaussian errors): of the focal length, the centre's axes, the angles."""
     z = np.array([o.z for o in outs if o.ok and np.isfinite(o.z).any()]).reshape(-1, 7)
+    label = f"error bars: {what} within 1 / 2 std (68 / 95 if honest)"
     if not len(z):
-        return Row(name, f"error bars: {what} within 1 / 2 std", "-")
+        return Row(name, label, "-")
     parts = []
     for label, cols in (("focal", [0]), ("centre", [1, 2, 3]), ("angles", [4, 5, 6])):
         v = z[:, cols].ravel()
         v = v[np.isfinite(v)]
         parts.append(f"{label} {100 * np.mean(v < 1):.0f} / {100 * np.mean(v < 2):.0f} %"
                      if len(v) else f"{label} -")
-    return Row(name, f"error bars: {what} within 1 / 2 std (68 / 95 if honest)",
-               f"{', '.join(parts)} (n={len(z)})")
+    return Row(name, label, f"{', '.join(parts)} (n={len(z)})")
 
 
 def plain_table(rows: list[Row]) -> str:

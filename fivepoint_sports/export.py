@@ -86,6 +86,8 @@ class CameraCsvWriter:
                 header = next(csv.reader(fh), None)
             if header:
                 self.columns = header
+            else:  # killed while writing the header: start the file afresh
+                self._append = False
         self._file = open(self.path, "a" if self._append else "w", newline="")  # noqa: SIM115
         self._writer = csv.DictWriter(self._file, fieldnames=self.columns, extrasaction="ignore")
         if not self._append:

@@ -180,19 +180,21 @@ def confirmed_keypoints(camera: Camera, matches: LineMatches, court: Court,
 #: model's, the lens, the principal point, a neighbouring fit as good), as a factor on them.
 #: Measured: against WC14's derived cameras (fit < 3 px, themselves uncertain) the median
 #: |error| / std is 2.7 (focal), 3.6 (centre), 2.7 (angles), against 0.67 for honest Gaussian
-#: bars; VNL's annotated points, held out, lie a median 4.2 of the std predicted along their
-#: error from the camera (1.18 if honest): factors 4.0, 5.3, 4.0 and 3.6
+#: bars; VNL's annotated points lie a median 4.2 of the std predicted along their error from
+#: the camera (1.18 if honest): factors 4.0, 5.3, 4.0 and 3.6 (/tmp/s9/zwc.py, zvnl.py). The
+#: centre's bars stay about a quarter short on WC14
 REAL_ERROR_FACTOR = 4.0
 
 
-def line_fit_std(camera: Camera, matches: LineMatches, fix_centre: bool = False
-                 ) -> dict[str, float]:
-    """Standard deviations of a camera fitted to its line matches (focal px, centre m,
-    pan/tilt/roll deg): those of the fit, errors shared along a line included
+def line_fit_std(camera: Camera, matches: LineMatches) -> dict[str, float]:
+    """Standard deviations of a camera from its line matches (focal px, centre m,
+    pan/tilt/roll deg): those of a fit to them, errors shared along a line included
     (:func:`~fivepoint_sports.refinement.line_fit_covariance`), times
-    :data:`REAL_ERROR_FACTOR`; empty when the matches cannot fix the camera."""
+    :data:`REAL_ERROR_FACTOR`; empty when the matches cannot fix the camera. A five-point
+    camera's off-plane point is not among them (its pull shows as line error): wider bars
+    than its own."""
     cov = line_fit_covariance(camera, matches.world, matches.image, matches.normals,
-                              matches.line_index, fix_centre=fix_centre)
+                              matches.line_index)
     if cov is None:
         return {}
     return angle_std_deg(camera.with_stats(None, REAL_ERROR_FACTOR ** 2 * cov))

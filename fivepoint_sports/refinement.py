@@ -300,12 +300,14 @@ def refine_point_to_line(camera: Camera, world_points: Any, image_points: Any, n
     return Camera(f, U @ Vt, C, pp)
 
 
-
 #: the least error (px) a whole line's samples share: the paint a little off the model's line,
 #: a blurred or bent stretch. Measured on WC14: over the 31 frames with 10 or more court lines
 #: matched, the between-line variance of the residuals averages 0.68 px^2 (0.83 px), the
 #: within-line noise 0.72 px
 LINE_ERROR_PX = 0.75
+#: the normal matrix (columns scaled to unit diagonal) counts as singular when its smallest
+#: eigenvalue is below this fraction of its largest
+SINGULAR_RATIO = 1e-10
 
 
 def line_fit_covariance(camera: Camera, world_points: Any, image_points: Any, normals: Any,
@@ -343,13 +345,13 @@ def line_fit_covariance(camera: Camera, world_points: Any, image_points: Any, no
                   float(count.mean()))
     S = np.zeros((n_lines, k))
     np.add.at(S, group, J)
-    try:
-        B = np.linalg.inv(J.T @ J)
-    except np.linalg.LinAlgError:
+    JtJ = J.T @ J
+    scale = np.sqrt(np.maximum(JtJ.diagonal(), 1e-300))  # parameters in comparable units
+    eig = np.linalg.eigvalsh(JtJ / np.outer(scale, scale))
+    if eig[0] <= SINGULAR_RATIO * eig[-1]:  # some combination of parameters is not fixed
         return None
+    B = np.linalg.inv(JtJ)
     block = se2 * B + sa2 * B @ (S.T @ S) @ B
-    if not np.all(np.diag(block) > 0):  # as good as singular: some parameter is not fixed
-        return None
     cov = np.zeros((7, 7))
     cov[:k, :k] = block
     return cov

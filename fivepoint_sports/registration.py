@@ -391,7 +391,8 @@ def plausible(Hs: np.ndarray, principal_point: np.ndarray, image_size: tuple[int
     Vectorised version of the algebraic focal equations of
     :func:`fivepoint_sports.calibration.camera_from_homography`: both (r1 . r2 = 0 and
     |r1| = |r2|) must agree on 1/f^2 within ``consistency`` (relative), the focal be in
-    :data:`FOCAL_RANGE` and the camera above the ground within the height and distance ranges.
+    :data:`FOCAL_RANGE` and the camera above the ground within the height and distance ranges,
+    and off the court unless it flies high over it (:data:`OVER_COURT_MIN_HEIGHT`).
     """
     w, h = image_size
     scale = float(max(principal_point.max(), 1.0))
@@ -682,8 +683,9 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     """Cameras that explain the line pixels, best first (empty when no hypothesis survives):
     the ``top_k`` best hypotheses (after the first level of the refinement for the
     :data:`PRESCREEN_K` best) and the :data:`CIRCLE_REFINE` best hypotheses of each ellipse,
-    each refined, the ``top_k`` also with the :data:`NARROW_SCHEDULE` only, implausible refined
-    cameras dropped and near-duplicates merged."""
+    each refined, the ``top_k`` also with the :data:`NARROW_SCHEDULE` only (kept where they
+    beat every camera before them), implausible refined cameras dropped and near-duplicates
+    merged."""
     model = model or model_lines(court)
     h, w = evidence.shape
     Hs = [enumerate_hypotheses(families[0], families[1], model)]

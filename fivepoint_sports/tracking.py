@@ -198,5 +198,7 @@ class Tracker:
         e = e[np.abs(e) <= 3.0]
         rms = float(np.sqrt(np.mean(e * e))) if len(e) else math.nan
         keypoints = confirmed_keypoints(cam, matches, self.court, (w, h))
+        # a fixed centre is itself an estimate: the error bars are those of the frame's own
+        # fit, the centre free
         return FrameResult("ok", cam, method, keypoints, {}, rms, fraction,
-                           std=line_fit_std(cam, matches, fix_centre=method == "tracked_fixed"))
+                           std=line_fit_std(cam, matches))

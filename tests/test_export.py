@@ -65,3 +65,12 @@ def test_appending_keeps_the_file_s_own_columns(tmp_path: Path) -> None:
         rows = list(csv.reader(fh))
     assert rows[0] == [*CSV_COLUMNS, "method"] and all(len(r) == len(rows[0]) for r in rows)
     assert read_camera_csv(path)[1]["method"] == "five_point"
+
+
+def test_appending_to_a_file_killed_in_its_header_starts_it_afresh(tmp_path: Path) -> None:
+    path = tmp_path / "cams.csv"
+    path.write_text("source,frame,ti")  # half a header, no row
+    with CameraCsvWriter(path, extra_columns=["method"], append=True) as out:
+        out.write(source="a.jpg", frame=0, camera=CAM, method="homography")
+    rows = read_camera_csv(path)
+    assert len(rows) == 1 and rows[0]["method"] == "homography"

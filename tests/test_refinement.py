@@ -121,41 +121,53 @@ def test_angle_std_needs_a_covariance() -> None:
         angle_std_deg(PAPER)
 
 
+Y_LEVELS = (-34.0, -25.0, -15.0, -5.0, 5.0, 15.0, 25.0, 34.0)
+X_LEVELS = (-45.0, -30.0, -15.0, 0.0, 15.0, 30.0, 45.0)
+
+
 def _line_samples(camera: Camera) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Samples (world, image, normal, line) of five lines along x and five along y, in view."""
+    """Samples (world, image, normal, line) of lines along x (0..7) and along y (8..14), where
+    the camera sees them."""
     world, line = [], []
-    for i, y in enumerate((-34.0, -20.0, 0.0, 20.0, 34.0)):
-        xs = np.linspace(-40.0, 40.0, 160)
+    for i, y in enumerate(Y_LEVELS):
+        xs = np.linspace(-50.0, 50.0, 200)
         world.append(np.column_stack([xs, np.full_like(xs, y), 0 * xs]))
         line += [i] * len(xs)
-    for i, x in enumerate((-36.0, -16.0, 0.0, 16.0, 36.0)):
-        ys = np.linspace(-34.0, 34.0, 130)
+    for i, x in enumerate(X_LEVELS):
+        ys = np.linspace(-34.0, 34.0, 140)
         world.append(np.column_stack([np.full_like(ys, x), ys, 0 * ys]))
-        line += [5 + i] * len(ys)
+        line += [len(Y_LEVELS) + i] * len(ys)
     X, idx = np.vstack(world), np.array(line)
     uv = camera.project(X)
-    along = np.where((idx < 5)[:, None], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
+    along = np.where((idx < len(Y_LEVELS))[:, None], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0])
     t = camera.project(X + 0.01 * along) - uv
     t /= np.linalg.norm(t, axis=1, keepdims=True)
     seen = (uv[:, 0] > 0) & (uv[:, 0] < 1280) & (uv[:, 1] > 0) & (uv[:, 1] < 720)
     return X[seen], uv[seen], np.column_stack([-t[:, 1], t[:, 0]])[seen], idx[seen]
 
 
-@pytest.mark.parametrize("line_offset_px, lines", [(0.75, 10), (0.75, 6), (0.0, 10)])
+LINE_CAMERA = Camera.look_at([0.0, -70.0, 25.0], [0.0, 0.0, 0.0], 900.0, [640.0, 360.0])
+
+
+@pytest.mark.parametrize("line_offset_px, per_family", [(0.75, 5), (0.75, 3), (1.5, 7),
+                                                         (0.0, 5)])
 def test_the_line_fit_covariance_covers_errors_shared_along_a_line(line_offset_px: float,
-                                                                   lines: int) -> None:
+                                                                   per_family: int) -> None:
     # each line's samples shifted by one offset (sd line_offset_px) besides their own noise
     # (0.7 px): the focal length and the centre's errors fall within 1 / 2 std about 68 / 95 %
-    # of the time; without the shared term (as if every sample were independent), far less
-    truth = Camera.look_at([0.0, -60.0, 18.0], [0.0, 0.0, 0.0], 1500.0, [640.0, 360.0])
+    # of the time, with the offsets' variance at its floor (0.75 px) or, with 14 lines,
+    # estimated (1.5 px); without the shared term (as if every sample were independent), far
+    # less
+    truth = LINE_CAMERA
     X, uv, n, idx = _line_samples(truth)
-    rng = np.random.default_rng(lines)
+    assert len(np.unique(idx)) == len(Y_LEVELS) + len(X_LEVELS)  # every line in view
+    rng = np.random.default_rng(per_family)
     z, naive = [], []
     for _ in range(150):
-        half = lines // 2  # of each direction
-        keep = np.isin(idx, np.r_[rng.choice(5, half, replace=False),
-                                  5 + rng.choice(5, half, replace=False)])
-        offset = rng.normal(0.0, line_offset_px, 10)[idx] + rng.normal(0.0, 0.7, len(idx))
+        chosen = np.r_[rng.choice(len(Y_LEVELS), per_family, replace=False),
+                       len(Y_LEVELS) + rng.choice(len(X_LEVELS), per_family, replace=False)]
+        keep = np.isin(idx, chosen)
+        offset = rng.normal(0.0, line_offset_px, 20)[idx] + rng.normal(0.0, 0.7, len(idx))
         seen = uv[keep] + offset[keep, None] * n[keep]
         cam = refine_point_to_line(truth, X[keep], seen, n[keep], max_iterations=30)
         err = np.abs(np.r_[cam.focal_px - truth.focal_px, cam.centre - truth.centre])
@@ -171,11 +183,15 @@ def test_the_line_fit_covariance_covers_errors_shared_along_a_line(line_offset_p
         assert np.mean(z < 1) > 0.9
 
 
-def test_the_line_fit_covariance_needs_samples_that_fix_the_camera() -> None:
-    truth = Camera.look_at([0.0, -60.0, 18.0], [0.0, 0.0, 0.0], 1500.0, [640.0, 360.0])
-    X, uv, n, idx = _line_samples(truth)
-    on_one = idx == 2  # one line cannot fix seven parameters
-    assert line_fit_covariance(truth, X[on_one][:5], uv[on_one][:5], n[on_one][:5],
-                               idx[on_one][:5]) is None
-    cov = line_fit_covariance(truth, X, uv, n, idx, fix_centre=True)
+@pytest.mark.parametrize("lines", [[2], list(range(8)), [2, 9], [1, 3, 9]])
+def test_the_line_fit_covariance_needs_lines_that_fix_the_camera(lines: list[int]) -> None:
+    # one line, one family of parallel lines, two or three lines: fewer than seven constraints
+    X, uv, n, idx = _line_samples(LINE_CAMERA)
+    on = np.isin(idx, lines)
+    assert on.sum() > 100
+    assert line_fit_covariance(LINE_CAMERA, X[on], uv[on], n[on], idx[on]) is None
+    on = np.isin(idx, [1, 3, 9, 11])  # two of each family fix it
+    cov = line_fit_covariance(LINE_CAMERA, X[on], uv[on], n[on], idx[on])
+    assert cov is not None and np.all(np.diag(cov) > 0)
+    cov = line_fit_covariance(LINE_CAMERA, X[on], uv[on], n[on], idx[on], fix_centre=True)
     assert cov is not None and np.all(cov[4:, :] == 0) and np.all(np.diag(cov)[:4] > 0)
