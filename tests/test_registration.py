@@ -10,6 +10,7 @@ from synthetic import court_candidates, draw_frame
 from fivepoint_sports import Camera, load_court
 from fivepoint_sports.courts import Court
 from fivepoint_sports.detection import ImageEllipse, ImageLine, LineEvidence, line_evidence
+from fivepoint_sports.pipeline import calibrate_image
 from fivepoint_sports.registration import (
     REFINE_SCHEDULE,
     _coarse,
@@ -183,13 +184,11 @@ def test_brighter_on_both_sides_marks_a_line_not_a_step() -> None:
     assert brighter_on_both_sides(line, np.zeros((0, 2)), np.zeros((0, 2)), 5).shape == (0, 11)
 
 
-def test_a_faint_touchline_is_matched_before_the_foot_of_the_boards(monkeypatch) -> None:
-    # a far touchline faded to a quarter of its contrast, a dark board whose foot runs 8 px
-    # behind it: the foot's step edge is the stronger ridge, but not brighter on both sides
-    import fivepoint_sports.registration as registration
-
-    court = load_court("soccer")
-    truth = Camera.look_at([3.0, -62.0, 19.0], [24.0, 2.0, 0.0], 1300.0, [640.0, 360.0], -0.6)
+def _boards_behind_far_touchline(court: Court, truth: Camera, fade: float, behind_px: int,
+                                 dotted_trim: bool = False) -> np.ndarray:
+    """A synthetic frame (BGR) whose far touchline keeps ``fade`` of its contrast, with dark
+    boards from ``behind_px`` behind it up, and (``dotted_trim``) dashes of a bright trim of
+    about 2 px, as long gaps, along their foot; noise sd 2."""
     surface = np.array((60, 125, 70), np.float32)
     img = draw_frame(court, truth, surface=(60, 125, 70), line_px=1, noise=0.0)
     img = img.astype(np.float32)
@@ -200,10 +199,30 @@ def test_a_faint_touchline_is_matched_before_the_foot_of_the_boards(monkeypatch)
     top = [[uv[-1, 0], 0], [uv[0, 0], 0]]
     band = np.zeros(img.shape[:2], np.uint8)
     cv2.fillPoly(band, [np.vstack([uv + [0, 12], top]).astype(np.int32)], 1)
-    img[band > 0] = surface + 0.25 * (img[band > 0] - surface)
-    cv2.fillPoly(img, [np.vstack([uv - [0, 8], top]).astype(np.int32)], (20, 20, 20))
+    img[band > 0] = surface + fade * (img[band > 0] - surface)
+    foot = uv - [0, behind_px]
+    cv2.fillPoly(img, [np.vstack([foot, top]).astype(np.int32)], (20, 20, 20))
+    if dotted_trim:
+        t = np.linspace(0.0, 1.0, 2000)
+        s = np.linspace(0.0, 1.0, len(foot))
+        trim = np.column_stack([np.interp(t, s, foot[:, 0]), np.interp(t, s, foot[:, 1])])
+        for k in range(0, len(trim) - 1, 6):
+            cv2.polylines(img, [trim[k:k + 3].astype(np.int32)], False, (200, 200, 200), 2)
     img += np.random.default_rng(0).normal(0, 2.0, img.shape)
-    evidence = line_evidence(np.clip(img, 0, 255).astype(np.uint8), court)
+    return np.clip(img, 0, 255).astype(np.uint8)
+
+
+def test_a_faint_touchline_is_matched_before_the_foot_of_the_boards(monkeypatch) -> None:
+    # a far touchline faded to a quarter of its contrast, a dark board whose foot runs 8 px
+    # behind it: the foot's step edge is the stronger ridge, but not brighter on both sides
+    import fivepoint_sports.registration as registration
+
+    court = load_court("soccer")
+    truth = Camera.look_at([3.0, -62.0, 19.0], [24.0, 2.0, 0.0], 1300.0, [640.0, 360.0], -0.6)
+    img = _boards_behind_far_touchline(court, truth, 0.25, 8)
+    evidence = line_evidence(img, court)
+    model = model_lines(court)
+    far = [line.name for line in court.lines].index("far_touchline")
 
     def far_offsets() -> np.ndarray:  # of the far touchline's matches from the true line
         m = registration.match_samples(truth, evidence, model, 12.0, ridge_floor(evidence))
@@ -215,7 +234,7 @@ def test_a_faint_touchline_is_matched_before_the_foot_of_the_boards(monkeypatch)
     monkeypatch.setattr(registration, "ONE_SIDED_WEIGHT", 1.0)  # without the two-sided test
     assert np.median(np.abs(far_offsets())) > 4.0
     # a grey frame's lines can be as faint as its edges: no test there
-    grey = cv2.cvtColor(np.clip(img, 0, 255).astype(np.uint8), cv2.COLOR_BGR2GRAY)
+    grey = cv2.cvtColor(img, cv2.COLOR_BGR2GRAY)
     assert evidence.gray is not None and line_evidence(grey, court).gray is None
 
 
@@ -242,30 +261,13 @@ def test_a_hypothesis_on_a_faint_touchline_is_not_dragged_to_a_dotted_trim(monke
 
     court = load_court("soccer")
     truth = Camera.look_at([8.0, -80.0, 18.0], [10.0, 8.0, 0.0], 2600.0, [640.0, 360.0], -0.6)
-    surface = np.array((60, 125, 70), np.float32)
-    img = draw_frame(court, truth, surface=(60, 125, 70), line_px=1, noise=0.0)
-    img = img.astype(np.float32)
-    model = model_lines(court)
-    far = [line.name for line in court.lines].index("far_touchline")
-    uv = truth.project(model.samples[model.line_index == far])
-    uv = uv[(uv[:, 0] > 10) & (uv[:, 0] < 1270)]
-    top = [[uv[-1, 0], 0], [uv[0, 0], 0]]
-    band = np.zeros(img.shape[:2], np.uint8)
-    cv2.fillPoly(band, [np.vstack([uv + [0, 12], top]).astype(np.int32)], 1)
-    img[band > 0] = surface + 0.5 * (img[band > 0] - surface)
-    foot = uv - [0, 14]
-    cv2.fillPoly(img, [np.vstack([foot, top]).astype(np.int32)], (20, 20, 20))
-    t = np.linspace(0.0, 1.0, 2000)
-    s = np.linspace(0.0, 1.0, len(foot))
-    trim = np.column_stack([np.interp(t, s, foot[:, 0]), np.interp(t, s, foot[:, 1])])
-    for k in range(0, len(trim) - 1, 6):  # dashes of about 2 px, as long gaps
-        cv2.polylines(img, [trim[k:k + 3].astype(np.int32)], False, (200, 200, 200), 2)
-    img += np.random.default_rng(0).normal(0, 2.0, img.shape)
-    img = np.clip(img, 0, 255).astype(np.uint8)
+    img = _boards_behind_far_touchline(court, truth, 0.5, 14, dotted_trim=True)
 
     def focal_error() -> float:
         return abs(court_candidates(img, court)[0].camera.focal_px / truth.focal_px - 1)
 
     assert focal_error() < 0.005
+    result = calibrate_image(img, court)  # and the pipeline's pick among the candidates
+    assert result.ok and abs(result.camera.focal_px / truth.focal_px - 1) < 0.005
     monkeypatch.setattr(registration, "NARROW_SCHEDULE", ())  # every start from the widest
     assert focal_error() > 0.2
