@@ -191,8 +191,7 @@ def line_fit_std(camera: Camera, matches: LineMatches) -> dict[str, float]:
     pan/tilt/roll deg): those of a fit to them, errors shared along a line included
     (:func:`~fivepoint_sports.refinement.line_fit_covariance`), times
     :data:`REAL_ERROR_FACTOR`; empty when the matches cannot fix the camera. A five-point
-    camera's off-plane point is not among them (its pull shows as line error): wider bars
-    than its own."""
+    camera's off-plane point is not among them: its bars are those of its lines alone."""
     cov = line_fit_covariance(camera, matches.world, matches.image, matches.normals,
                               matches.line_index)
     if cov is None:
