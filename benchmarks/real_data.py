@@ -836,11 +836,11 @@ def coverage_row(name: str, outs: list[FrameOutcome], what: str = "truth") -> Ro
     if not len(z):
         return Row(name, label, "-")
     parts = []
-    for label, cols in (("focal", [0]), ("centre", [1, 2, 3]), ("angles", [4, 5, 6])):
+    for group, cols in (("focal", [0]), ("centre", [1, 2, 3]), ("angles", [4, 5, 6])):
         v = z[:, cols].ravel()
         v = v[np.isfinite(v)]
-        parts.append(f"{label} {100 * np.mean(v < 1):.0f} / {100 * np.mean(v < 2):.0f} %"
-                     if len(v) else f"{label} -")
+        parts.append(f"{group} {100 * np.mean(v < 1):.0f} / {100 * np.mean(v < 2):.0f} %"
+                     if len(v) else f"{group} -")
     return Row(name, label, f"{', '.join(parts)} (n={len(z)})")
 
 
