@@ -199,7 +199,8 @@ def line_fit_std(camera: Camera, matches: LineMatches) -> dict[str, float]:
     return angle_std_deg(camera.with_stats(None, REAL_ERROR_FACTOR ** 2 * cov))
 
 
-def _residual_rms(camera: Camera, matches: LineMatches) -> float:
+def residual_rms(camera: Camera, matches: LineMatches) -> float:
+    """RMS distance (px) of the matched line samples to their lines, those within 3 px."""
     if not len(matches.world):
         return math.nan
     e = np.sum((camera.project(matches.world) - matches.image) * matches.normals, axis=1)
@@ -381,7 +382,7 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
             refs = {}
     if keep_debug:
         debug["matches"] = matches
-    return done(FrameResult("ok", camera, method, keypoints, refs, _residual_rms(camera, matches),
+    return done(FrameResult("ok", camera, method, keypoints, refs, residual_rms(camera, matches),
                             fraction, std=line_fit_std(camera, matches)))
 
 
@@ -421,9 +422,9 @@ def _agrees(joint: Camera, lines_only: Camera, lines_matches: LineMatches,
     every point within :data:`MAX_POINT_RESIDUAL_PX` and the line samples about as well as the
     lines-only camera did (with ``lines_matches``); else None (a point measured on the
     wrong edge would pull the camera off the lines)."""
-    before = _residual_rms(lines_only, lines_matches)
+    before = residual_rms(lines_only, lines_matches)
     after_matches = match_samples(joint, evidence, model, 3.0, floor)
-    after = _residual_rms(joint, after_matches)
+    after = residual_rms(joint, after_matches)
     points = joint.project(court.keypoint_array(list(refs)))
     worst = float(np.max(np.linalg.norm(points - np.array(list(refs.values())), axis=1)))
     ok = (worst <= MAX_POINT_RESIDUAL_PX and after <= LINE_RMS_SLACK * before + 0.1

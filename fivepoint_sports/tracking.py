@@ -27,6 +27,7 @@ from .pipeline import (
     confirmed_keypoints,
     frame_principal_point,
     line_fit_std,
+    residual_rms,
     to_frame_pixels,
     to_working_size,
     working_scale,
@@ -194,9 +195,7 @@ class Tracker:
                 spread = float(np.max(np.linalg.norm(C - centre, axis=1)))
                 if spread <= FIX_SPREAD * max(np.linalg.norm(centre), 1.0):
                     self._fixed = centre
-        e = np.sum((cam.project(matches.world) - matches.image) * matches.normals, axis=1)
-        e = e[np.abs(e) <= 3.0]
-        rms = float(np.sqrt(np.mean(e * e))) if len(e) else math.nan
+        rms = residual_rms(cam, matches)
         keypoints = confirmed_keypoints(cam, matches, self.court, (w, h))
         # a fixed centre is itself an estimate: the error bars are those of the frame's own
         # fit, the centre free
