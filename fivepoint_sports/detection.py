@@ -466,9 +466,11 @@ def line_evidence(image: np.ndarray, court: Court | None = None,
     ys, xs = np.nonzero(candidates)
     normal = _normals_at(which, hessians, ys, xs, gray.shape)
     pixels = _non_max_suppression(strength, normal, ys, xs)
+    # a grey frame's lines can be as faint as its shade's edges (VNL): no two-sided test there
+    colour = not (image.ndim == 2 or _is_grey(image))
+    smooth = smooth_luminance(image, gray) if colour or side_contrast is not None else None
     if side_contrast is not None:
         ys, xs = np.nonzero(pixels)
-        smooth = smooth_luminance(image, gray)
         scale = np.asarray(RIDGE_SCALES, np.float32)[which]
         pixels[ys, xs] = darker_on_both_sides(smooth, ys, xs, normal, scale, side_contrast)
     # the frame's own border (and black bars) ring the blur: no court line there
@@ -476,9 +478,8 @@ def line_evidence(image: np.ndarray, court: Court | None = None,
     pixels[:b] = pixels[-b:] = False
     pixels[:, :b] = pixels[:, -b:] = False
     distance = cv2.distanceTransform((~pixels).astype(np.uint8), cv2.DIST_L2, 3)
-    # a grey frame's lines can be as faint as its shade's edges (VNL): no two-sided test there
-    smooth = None if image.ndim == 2 or _is_grey(image) else smooth_luminance(image, gray)
-    return LineEvidence(strength, pixels, field_mask, distance, normal, smooth)
+    return LineEvidence(strength, pixels, field_mask, distance, normal,
+                        smooth if colour else None)
 
 
 #: Hough segments shorter than this fraction of the image diagonal are ignored
