@@ -37,7 +37,13 @@ from .detection import (
 )
 from .errors import DegenerateConfigurationError
 from .posts import fit_features, measure_reference_points, smoothed_gray
-from .refinement import angle_std_deg, line_fit_covariance, refine_point_to_line
+from .refinement import (
+    LINE_ERROR_PX,
+    angle_std_deg,
+    line_fit_covariance,
+    line_sample_variance,
+    refine_point_to_line,
+)
 from .registration import (
     LineMatches,
     ModelLines,
@@ -100,14 +106,16 @@ WORKING_RANGE = 1.2
 CONFIRM_RADIUS_PX = 20.0
 #: candidates scoring within this share of the best are told apart by the court's objects
 CLOSE_SCORE = 0.75
-#: a joint camera must reproject each off-plane point within this (px) ...
-MAX_POINT_RESIDUAL_PX = 2.5
+#: the error (px, each coordinate) of a measured off-plane point, which weighs it against the
+#: line samples in the joint refinement. Measured on WC14: the 39 goal-post tops found in its
+#: goal frames lie an RMS 2.4 px (2.7 across a post, 2.1 along it) from where the lines-only
+#: cameras put them
+POINT_ERROR_PX = 2.5
+#: a joint camera must reproject each off-plane point within this (px; a point measured on the
+#: wrong edge lies farther) ...
+MAX_POINT_RESIDUAL_PX = 2.0 * POINT_ERROR_PX
 #: ... and the line samples within this factor of the lines-only camera's RMS
 LINE_RMS_SLACK = 1.5
-#: share of the line samples' weight that the off-plane points carry in the joint refinement
-POINT_SHARE = 0.5
-#: weight of an off-plane point against one line sample in the joint refinement, at least
-POINT_WEIGHT = 25.0
 
 
 @dataclass
@@ -448,9 +456,13 @@ def _five_point_joint(camera: Camera, keypoints: dict[str, tuple[float, float]],
     x = np.vstack([matches.image, ref_image, ref_image])
     normals = np.vstack([matches.normals, np.tile([1.0, 0.0], (len(refs), 1)),
                          np.tile([0.0, 1.0], (len(refs), 1))])
-    # the off-plane points carry what the lines cannot (the focal length of a narrow view):
-    # together they weigh as much as POINT_SHARE of the line samples
-    w_point = max(POINT_WEIGHT, POINT_SHARE * len(matches.world) / (2 * len(refs)))
+    # the off-plane points carry what the lines cannot (the focal length of a narrow view),
+    # each weighed by its error against what one line sample's unit weight stands for (errors
+    # shared along a line make that far more than a sample's own noise)
+    per_sample = line_sample_variance(camera, matches.world, matches.image, matches.normals,
+                                      matches.line_index)
+    per_sample = LINE_ERROR_PX ** 2 if per_sample is None else per_sample
+    w_point = per_sample / POINT_ERROR_PX ** 2
     weights = np.concatenate([np.ones(len(matches.world)), np.full(2 * len(refs), w_point)])
     # a measured point is no outlier to be down-weighted like a stray line sample
     huber = np.concatenate([np.full(len(matches.world), 1.5), np.full(2 * len(refs), 20.0)])

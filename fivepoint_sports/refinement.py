@@ -322,13 +322,54 @@ def line_fit_covariance(camera: Camera, world_points: Any, image_points: Any, no
     ``line_error_px`` squared. Samples farther than ``inlier_px`` from their line are left
     out; ``fix_centre``: C is known (zero rows and columns). None when the samples cannot fix
     the camera."""
+    model = _line_error_model(camera, world_points, image_points, normals, line_index,
+                              inlier_px, 4 if fix_centre else 7, line_error_px)
+    if model is None:
+        return None
+    se2, sa2, JtJ, S = model
+    k = len(JtJ)
+    scale = np.sqrt(np.maximum(JtJ.diagonal(), 1e-300))  # parameters in comparable units
+    eig = np.linalg.eigvalsh(JtJ / np.outer(scale, scale))
+    if eig[0] <= SINGULAR_RATIO * eig[-1]:  # some combination of parameters is not fixed
+        return None
+    B = np.linalg.inv(JtJ)
+    block = se2 * B + sa2 * B @ (S.T @ S) @ B
+    cov = np.zeros((7, 7))
+    cov[:k, :k] = block
+    return cov
+
+
+def line_sample_variance(camera: Camera, world_points: Any, image_points: Any, normals: Any,
+                         line_index: Any, *, inlier_px: float = 3.0,
+                         line_error_px: float = LINE_ERROR_PX) -> float | None:
+    """The variance (px^2) per line sample that, were the samples independent, would give a
+    fit to them the spread :func:`line_fit_covariance` gives it: ``se2 + sa2 tr(B S^T S) / k``,
+    the mean of the eigenvalues of that covariance relative to ``B``, over the directions the
+    samples fix (``B`` a pseudo-inverse). What a line sample's unit weight stands for, for
+    weighing other measurements beside it; None without samples to model."""
+    model = _line_error_model(camera, world_points, image_points, normals, line_index,
+                              inlier_px, 7, line_error_px)
+    if model is None:
+        return None
+    se2, sa2, JtJ, S = model
+    scale = np.sqrt(np.maximum(JtJ.diagonal(), 1e-300))
+    B = np.linalg.pinv(JtJ / np.outer(scale, scale), rcond=SINGULAR_RATIO)
+    StS = S.T @ S / np.outer(scale, scale)
+    rank = np.linalg.matrix_rank(B)
+    return se2 + sa2 * float(np.trace(B @ StS)) / max(rank, 1)
+
+
+def _line_error_model(camera: Camera, world_points: Any, image_points: Any, normals: Any,
+                      line_index: Any, inlier_px: float, k: int, line_error_px: float,
+                      ) -> tuple[float, float, np.ndarray, np.ndarray] | None:
+    """``(se2, sa2, J^T J, S)`` of :func:`line_fit_covariance` over the first ``k``
+    parameters; None with no more inlying samples than parameters."""
     X = np.asarray(world_points, float).reshape(-1, 3)
     x = np.asarray(image_points, float).reshape(-1, 2)
     n = np.asarray(normals, float).reshape(-1, 2)
     lines = np.asarray(line_index).reshape(-1)
     e, J, _ = line_residuals_and_jacobian(camera.focal_px, camera.R, camera.centre,
                                           camera.principal_point, x, X, n)
-    k = 4 if fix_centre else 7
     keep = np.abs(e) <= inlier_px
     e, J, lines = e[keep], J[keep, :k], lines[keep]
     if len(e) <= k:
@@ -345,13 +386,4 @@ def line_fit_covariance(camera: Camera, world_points: Any, image_points: Any, no
                   float(count.mean()))
     S = np.zeros((n_lines, k))
     np.add.at(S, group, J)
-    JtJ = J.T @ J
-    scale = np.sqrt(np.maximum(JtJ.diagonal(), 1e-300))  # parameters in comparable units
-    eig = np.linalg.eigvalsh(JtJ / np.outer(scale, scale))
-    if eig[0] <= SINGULAR_RATIO * eig[-1]:  # some combination of parameters is not fixed
-        return None
-    B = np.linalg.inv(JtJ)
-    block = se2 * B + sa2 * B @ (S.T @ S) @ B
-    cov = np.zeros((7, 7))
-    cov[:k, :k] = block
-    return cov
+    return se2, sa2, J.T @ J, S

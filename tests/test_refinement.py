@@ -12,6 +12,8 @@ from fivepoint_sports import Camera, solve_five_point
 from fivepoint_sports.refinement import (
     angle_std_deg,
     line_fit_covariance,
+    line_residuals_and_jacobian,
+    line_sample_variance,
     refine,
     refine_point_to_line,
     residuals_and_jacobian,
@@ -181,6 +183,37 @@ def test_the_line_fit_covariance_covers_errors_shared_along_a_line(line_offset_p
         assert np.mean(naive < 2) < 0.6
     else:  # the floor keeps it on the safe side
         assert np.mean(z < 1) > 0.9
+
+
+@pytest.mark.parametrize("line_offset_px", [1.5, 0.0])
+def test_the_line_sample_variance_is_what_a_unit_weight_stands_for(line_offset_px: float
+                                                                  ) -> None:
+    # a fit to all 15 lines with every sample weighted 1: its squared errors average about
+    # line_sample_variance x (J^T J)^-1 (focal and centre), with each line's samples sharing an
+    # offset (1.5 px) or only their own noise (0.7 px); the samples' own noise stands for
+    # a hundredth of it with the offsets
+    truth = LINE_CAMERA
+    X, uv, n, idx = _line_samples(truth)
+    rng = np.random.default_rng(11)
+    z, own = [], []
+    for _ in range(100):
+        offset = rng.normal(0.0, line_offset_px, 20)[idx] + rng.normal(0.0, 0.7, len(idx))
+        seen = uv + offset[:, None] * n
+        cam = refine_point_to_line(truth, X, seen, n, max_iterations=30)
+        c = line_sample_variance(cam, X, seen, n, idx, line_error_px=0.0)
+        _, J, _ = line_residuals_and_jacobian(cam.focal_px, cam.R, cam.centre,
+                                              cam.principal_point, seen, X, n)
+        unit = np.diag(np.linalg.inv(J.T @ J))[[0, 4, 5, 6]]
+        err2 = np.r_[cam.focal_px - truth.focal_px, cam.centre - truth.centre] ** 2
+        z.append(err2 / (c * unit))
+        own.append(err2 / (0.49 * unit))
+    assert np.all((0.3 < np.mean(z, axis=0)) & (np.mean(z, axis=0) < 2.0))
+    if line_offset_px:
+        assert np.all(np.mean(own, axis=0) > 100)
+    # it is the mean eigenvalue of the per-line covariance against (J^T J)^-1
+    cov = line_fit_covariance(cam, X, seen, n, idx, line_error_px=0.0)
+    inlying = np.abs(np.sum((cam.project(X) - seen) * n, axis=1)) <= 3.0
+    assert c == pytest.approx(np.trace(J[inlying].T @ J[inlying] @ cov) / 7, rel=1e-6)
 
 
 @pytest.mark.parametrize("lines", [[2], list(range(8)), [2, 9], [1, 3, 9]])
