@@ -97,7 +97,7 @@ REPO = Path(__file__).resolve().parents[1]
 if str(REPO) not in sys.path:
     sys.path.insert(0, str(REPO))
 
-from fivepoint_sports.camera import Camera  # noqa: E402
+from fivepoint_sports.camera import Camera, angle_difference_deg  # noqa: E402
 from fivepoint_sports.courts import load_court  # noqa: E402
 from fivepoint_sports.export import camera_from_row, read_camera_csv  # noqa: E402
 
@@ -167,15 +167,12 @@ def frame_errors(est: Camera, truth: Camera) -> tuple[float, float, float]:
             float(np.linalg.norm(est.centre - truth.centre)), rotation_chord_deg(est.R, truth.R))
 
 
-def _wrap180(deg: float) -> float:
-    return (deg + 180.0) % 360.0 - 180.0
-
-
 def _changes(a: Camera, b: Camera) -> tuple[float, float, float, float]:
     """|change| from a to b: pan (deg), tilt (deg), focal (% of a's), position (m)."""
     pa, ta, _ = a.angles_deg
     pb, tb, _ = b.angles_deg
-    return (abs(_wrap180(pb - pa)), abs(tb - ta), 100.0 * abs(b.focal_px - a.focal_px) / a.focal_px,
+    return (abs(float(angle_difference_deg(pb, pa))), abs(tb - ta),
+            100.0 * abs(b.focal_px - a.focal_px) / a.focal_px,
             float(np.linalg.norm(b.centre - a.centre)))
 
 

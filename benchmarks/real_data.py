@@ -93,7 +93,7 @@ cv2.setNumThreads(1)
 import numpy as np  # noqa: E402
 
 from fivepoint_sports.calibration import camera_from_homography  # noqa: E402
-from fivepoint_sports.camera import Camera  # noqa: E402
+from fivepoint_sports.camera import Camera, angle_difference_deg  # noqa: E402
 from fivepoint_sports.courts import Court, load_court  # noqa: E402
 from fivepoint_sports.errors import DegenerateConfigurationError  # noqa: E402
 from fivepoint_sports.evaluation import (  # noqa: E402
@@ -335,7 +335,7 @@ STD_KEYS = ("focal_px", "cam_x", "cam_y", "cam_z", "pan_deg", "tilt_deg", "roll_
 def std_ratios(est: Camera, truth: Camera, std: dict[str, float]) -> np.ndarray:
     """|estimate - truth| / reported std of focal, centre x, y, z, pan, tilt, roll (NaN where
     no std is reported)."""
-    angles = (np.array(est.angles_deg) - np.array(truth.angles_deg) + 180.0) % 360.0 - 180.0
+    angles = angle_difference_deg(est.angles_deg, truth.angles_deg)
     err = np.abs(np.concatenate([[est.focal_px - truth.focal_px], est.centre - truth.centre,
                                  angles]))
     sd = np.array([std.get(k, np.nan) for k in STD_KEYS], float)

@@ -60,6 +60,12 @@ def angles_from_rotation(R: np.ndarray) -> tuple[float, float, float]:
     return _wrap180(pan), tilt, _wrap180(roll)
 
 
+def angle_difference_deg(a: Any, b: Any) -> np.ndarray:
+    """``a - b`` in degrees, elementwise, wrapped to [-180, 180): pans either side of +-180
+    differ by little."""
+    return (np.asarray(a, float) - np.asarray(b, float) + 180.0) % 360.0 - 180.0
+
+
 def _wrap180(deg: float) -> float:
     """Angle in (-180, 180]."""
     wrapped = math.fmod(deg, 360.0)

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from .camera import Camera
+from .camera import Camera, angle_difference_deg
 from .errors import DegenerateConfigurationError
 
 #: parameter order of :attr:`Camera.covariance`
@@ -216,9 +216,7 @@ def angle_std_deg(camera: Camera) -> dict[str, float]:
         delta[i] = eps
         pert = Camera(camera.focal_px, rodrigues(delta) @ camera.R, camera.centre,
                       camera.principal_point)
-        diff = np.array(pert.angles_deg) - base
-        diff = (diff + 180.0) % 360.0 - 180.0
-        D[:, i] = diff / eps
+        D[:, i] = angle_difference_deg(pert.angles_deg, base) / eps
     angle_cov = D @ cov[1:4, 1:4] @ D.T
     std = np.sqrt(np.clip(np.diag(cov), 0, None))
     a_std = np.sqrt(np.clip(np.diag(angle_cov), 0, None))

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .calibration import camera_from_dlt3d
-from .camera import Camera
+from .camera import Camera, angle_difference_deg
 from .errors import DegenerateConfigurationError
 from .refinement import refine
 from .solver import solve_five_point_batch
@@ -60,7 +60,7 @@ class ErrorRow:
 def camera_errors(est: Camera, truth: Camera) -> np.ndarray:
     """|dTx|, |dTy|, |dTz| (cm), |dpan|, |dtilt|, |droll| (deg), |df| (px)."""
     dT = np.abs(est.centre - truth.centre) * 100.0
-    da = np.abs((np.array(est.angles_deg) - np.array(truth.angles_deg) + 180.0) % 360.0 - 180.0)
+    da = np.abs(angle_difference_deg(est.angles_deg, truth.angles_deg))
     return np.concatenate([dT, da, [abs(est.focal_px - truth.focal_px)]])
 
 

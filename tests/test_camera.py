@@ -10,6 +10,7 @@ from hypothesis import strategies as st
 
 from fivepoint_sports.camera import (
     Camera,
+    angle_difference_deg,
     angles_from_rotation,
     is_rotation,
     level_rotation,
@@ -159,3 +160,11 @@ def test_resized_camera_keeps_its_statistics_in_the_new_pixels() -> None:
     small = cam.with_stats(0.8, cov).resized(0.5)
     assert small.rms_px == pytest.approx(0.4)
     np.testing.assert_allclose(small.covariance, np.diag([0.25, 2, 3, 4, 5, 6, 7]))
+
+
+def test_angle_differences_wrap_across_the_half_turn() -> None:
+    # pans either side of +-180 differ by little, elementwise
+    np.testing.assert_allclose(angle_difference_deg([179.0, -179.0, 10.0, 0.0],
+                                                    [-179.0, 179.0, 350.0, 540.0]),
+                               [-2.0, 2.0, 20.0, -180.0])
+    assert float(angle_difference_deg(-90.0, 90.0)) == -180.0
