@@ -109,7 +109,9 @@ CLOSE_SCORE = 0.75
 #: the error (px, each coordinate) of a measured off-plane point, which weighs it against the
 #: line samples in the joint refinement. Measured on WC14: the 39 goal-post tops found in its
 #: goal frames lie an RMS 2.4 px (2.7 across a post, 2.1 along it) from where the lines-only
-#: cameras put them
+#: cameras put them (their own error included); and with one post of a goal in the joint fit,
+#: the other is predicted best (RMS across the post 2.4 px, against 2.7 with no post and 2.8
+#: with the post pinned) at about the weight this gives
 POINT_ERROR_PX = 2.5
 #: a joint camera must reproject each off-plane point within this (px; a point measured on the
 #: wrong edge lies farther) ...
