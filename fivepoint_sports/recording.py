@@ -22,7 +22,9 @@ entity paths are fixed by CONVENTIONS.md:
     (``Transform3D``) and ``camera/image`` its ``Pinhole`` (and the frame, to show it in the
     frustum).
 ``plots/...``
-    ``focal_px``, ``pan_deg``, ``tilt_deg``, ``roll_deg``, ``reproj_rms_px`` (``Scalars``).
+    ``focal_px``, ``pan_deg``, ``tilt_deg``, ``roll_deg``, ``reproj_rms_px`` (``Scalars``);
+    ``plots/std/...`` the error bars of those of a result that has them (``FrameResult.std``:
+    ``focal_px``, ``pan_deg``, ``tilt_deg``, ``roll_deg``, ``cam_x``, ``cam_y``, ``cam_z``).
 ``status``
     a text log line per frame (``ok``, ``no_fit``, ...).
 
@@ -79,6 +81,8 @@ WORLD_CAMERA = "world/camera"
 WORLD_PINHOLE = "world/camera/image"
 PLOTS = "plots"
 PLOT_NAMES = ("focal_px", "pan_deg", "tilt_deg", "roll_deg", "reproj_rms_px")
+#: the standard deviations plotted under ``plots/std`` (keys of ``FrameResult.std``)
+STD_PLOT_NAMES = ("focal_px", "pan_deg", "tilt_deg", "roll_deg", "cam_x", "cam_y", "cam_z")
 STATUS = "status"
 
 #: entities cleared recursively (they have per-frame children)
@@ -643,6 +647,11 @@ class Recording:
             v = values[name]
             if v is not None and math.isfinite(v):
                 log(f"{PLOTS}/{name}", rr.Scalars(float(v)))
+        std = getattr(result, "std", None) or {}
+        for name in STD_PLOT_NAMES:
+            v = std.get(name)
+            if v is not None and math.isfinite(v):
+                log(f"{PLOTS}/std/{name}", rr.Scalars(float(v)))
 
 
 def _stop_group(proc: subprocess.Popen) -> None:

@@ -196,7 +196,8 @@ def recorded(scene, tmp_path_factory):
     court, cam, keypoints, refs, image = scene
     path = tmp_path_factory.mktemp("rrd") / "run.rrd"
     results = [
-        FrameResult("ok", cam, "five_point", keypoints, refs, reproj_rms_px=0.42),
+        FrameResult("ok", cam, "five_point", keypoints, refs, reproj_rms_px=0.42,
+                    std={"focal_px": 12.5, "pan_deg": 0.05, "cam_z": 0.3}),
         FrameResult("no_fit"),
         FrameResult("ok", cam, "homography", keypoints, {}, reproj_rms_px=None),
     ]
@@ -257,6 +258,10 @@ def test_recording_values(recorded, scene):
     assert at_frame(rows["plots/tilt_deg"], 2, "Scalars:scalars")[0] == pytest.approx(tilt)
     assert at_frame(rows["plots/roll_deg"], 0, "Scalars:scalars")[0] == pytest.approx(roll)
     assert at_frame(rows["plots/reproj_rms_px"], 0, "Scalars:scalars") == [0.42]
+    # the error bars a result has
+    assert at_frame(rows["plots/std/focal_px"], 0, "Scalars:scalars") == [12.5]
+    assert at_frame(rows["plots/std/cam_z"], 0, "Scalars:scalars") == [0.3]
+    assert "plots/std/tilt_deg" not in rows
     # the camera: Transform3D parent-from-child (camera -> world): translation C, matrix R^T
     # (rerun stores 3 x 3 matrices column-major)
     t = at_frame(rows["world/camera"], 0, "Transform3D:translation")
@@ -299,6 +304,8 @@ def test_recording_timelines_and_clears(recorded):
         assert not [r for r in rows[entity] if r["frame"] == 2], entity
     assert frames_with(rows["birdseye/G_prime"], "Points2D:positions") == [0, 2]
     assert frames_with(rows["plots/reproj_rms_px"], "Scalars:scalars") == [0]
+    assert frames_with(rows["plots/std/pan_deg"], "Scalars:scalars") == [0]
+    assert frames_with(rows["plots/std/pan_deg"], "Clear:is_recursive") == [1]
     assert frames_with(rows["plots/focal_px"], "Scalars:scalars") == [0, 2]
 
 
