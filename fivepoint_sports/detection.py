@@ -118,7 +118,9 @@ class ImageLine:
     """A straight image line ``n . x = c`` (unit normal n) fitted to line pixels, with the extent
     of its support: endpoints (2, 2) and the number of pixels; ``bend``: the image diagonal
     over the radius of curvature of its pixels (see :func:`bending`), about 0 if straight;
-    ``sagitta``: how far (px) that curve leaves the chord between the ends, at its middle."""
+    ``sagitta``: how far (px) that curve leaves the chord between the ends, at its middle;
+    ``paint``: how like paint it is, its contrast over the difference between the surface on
+    its two sides, at most 1 (:func:`painted_lines`; 1 until tested)."""
 
     normal: np.ndarray
     offset: float
@@ -128,6 +130,7 @@ class ImageLine:
     pixels: np.ndarray = field(default_factory=lambda: np.zeros((0, 2)), repr=False)
     bend: float = 0.0
     sagitta: float = math.inf
+    paint: float = 1.0
 
     @property
     def homogeneous(self) -> np.ndarray:
@@ -675,8 +678,12 @@ def painted_lines(lines: list[ImageLine], image: np.ndarray, contrast: float | N
     396 other lines (shadow edges among them) fail. 3 px keeps a far touchline just in front of
     the boards, 9 px a 12 px wide line of a close view. A grey frame keeps all its lines: a white
     line on a light court is 1-4 grey levels above it (VNL), as little as the shade's edge.
-    ``smoothed``: the frame's :func:`smooth_luminance` when already computed
-    (``LineEvidence.gray``)."""
+    Each kept line's ``paint`` is set: that contrast over the difference between the surface on
+    its two sides (9 px away), at most 1. A shadow's edge that a sharpened broadcast gives a
+    bright rim passes the test, but its sides differ by several times the rim's contrast (3.4
+    for a stadium roof's shadow across WC14's frame 182; the median court line's sides differ
+    by 0.1 of its contrast). ``smoothed``: the frame's :func:`smooth_luminance` when already
+    computed (``LineEvidence.gray``)."""
     if image.ndim == 2 or _is_grey(image):
         return list(lines)
     contrast = LINE_SIDE_CONTRAST if contrast is None else contrast
@@ -688,14 +695,18 @@ def painted_lines(lines: list[ImageLine], image: np.ndarray, contrast: float | N
         if not len(p):
             continue
         centre = gray[p[:, 1].astype(int), p[:, 0].astype(int)]
-        sides = []
+        sides, surface = [], []
         for sign in (1.0, -1.0):
             above = []
             for reach in (3.0, 6.0, 9.0):
                 q = np.clip(np.rint(p + sign * reach * ln.normal).astype(int), 0, [w - 1, h - 1])
-                above.append(float(np.median(centre - gray[q[:, 1], q[:, 0]])))
+                beside = gray[q[:, 1], q[:, 0]]
+                above.append(float(np.median(centre - beside)))
             sides.append(max(above))
+            surface.append(float(np.median(beside)))  # 9 px away
         if min(sides) >= contrast:
+            step = abs(surface[0] - surface[1])
+            ln.paint = min(1.0, min(sides) / step) if step > 0 else 1.0
             kept.append(ln)
     return kept
 
@@ -786,14 +797,15 @@ def _beyond(lines: list[ImageLine], vps: np.ndarray, gap: float) -> np.ndarray:
 def _best_vanishing_family(lines: list[ImageLine], tol: float, gap: float = 0.0
                            ) -> np.ndarray | None:
     """Mask of the lines through the vanishing point of the pair of lines whose point gathers
-    the most support (lines within ``tol`` rad of pointing at it and ending ``gap`` px or more
-    before it); None without a pair."""
+    the most support, each line's weighed by its ``paint`` (lines within ``tol`` rad of pointing
+    at it and ending ``gap`` px or more before it); None without a pair. A long shadow's edge
+    can otherwise outweigh a faint touchline and draw the family to its own point."""
     if len(lines) < 2:
         return None
     L = np.array([ln.homogeneous for ln in lines])
     mids = np.array([ln.midpoint for ln in lines])
     dirs = np.array([ln.direction for ln in lines])
-    support = np.array([ln.support for ln in lines], float)
+    support = np.array([ln.support * ln.paint for ln in lines], float)
     i, j = np.triu_indices(len(lines), 1)
     vps = np.cross(L[i], L[j])
     norm = np.linalg.norm(vps, axis=1)

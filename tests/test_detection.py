@@ -322,6 +322,34 @@ def test_lines_crossing_mid_way_are_no_family() -> None:
     assert len(a) == 2 and not b
 
 
+def test_a_shadows_bright_rim_does_not_take_the_touchlines_family() -> None:
+    # WC14's frame 182: a roof's shadow across the pitch, its edge given a bright rim by the
+    # broadcast's sharpening, passes for a painted line and meets the far touchline and the
+    # boards' foot at a point of its own; with its support it outweighed the faint near
+    # touchline in the shade and drew the family there. Its sides differ by four times its
+    # contrast (paint 0.24): weighed by that, the touchlines make the family
+    img = _field(480, 960)
+    yy, xx = np.mgrid[0:480, 0:960]
+    edge = 330 - 80 * xx / 959
+    img[(yy > edge) & (yy > 96)] *= 0.6
+    img[(np.abs(yy - (edge - 1.5)) < 1.5) & (yy > 96)] += 14
+    for y in (120, 140):  # the far touchline and the boards' foot
+        cv2.line(img, (0, y), (959, y + 10), (235, 235, 235), 3, cv2.LINE_AA)
+    cv2.line(img, (0, 440), (420, 444), (140, 160, 140), 3, cv2.LINE_AA)  # in the shade
+    frame = np.clip(img, 0, 255).astype(np.uint8)
+    lines = painted_lines(detect_lines(line_evidence(frame)), frame)
+    assert len(lines) == 4
+    rim = min(lines, key=lambda ln: abs(ln.normal[1]))  # the steepest
+    near = max(lines, key=lambda ln: ln.midpoint[1])
+    assert rim.paint < 0.5 and all(ln.paint > 0.9 for ln in lines if ln is not rim)
+    a, _ = group_by_direction(lines, image_diagonal=math.hypot(480, 960))
+    assert len(a) == 3 and any(ln is near for ln in a) and all(ln is not rim for ln in a)
+    for ln in lines:  # the same lines unweighed: the rim's family
+        ln.paint = 1.0
+    a, _ = group_by_direction(lines, image_diagonal=math.hypot(480, 960))
+    assert any(ln is rim for ln in a) and all(ln is not near for ln in a)
+
+
 def test_parallel_lines_are_one_family() -> None:
     # lines parallel in the image too (their vanishing point at infinity, a long lens)
     img = _field()
