@@ -62,7 +62,7 @@ def angles_from_rotation(R: np.ndarray) -> tuple[float, float, float]:
 
 def angle_difference_deg(a: Any, b: Any) -> np.ndarray:
     """``a - b`` in degrees, elementwise, wrapped to [-180, 180): pans either side of +-180
-    differ by little."""
+    differ by little. (A NumPy scalar for scalars.)"""
     return (np.asarray(a, float) - np.asarray(b, float) + 180.0) % 360.0 - 180.0
 
 

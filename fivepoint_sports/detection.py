@@ -829,13 +829,15 @@ def _vanishing_family(lines: list[ImageLine], tol: float, gap: float,
     """The lines through the best-supported vanishing point of pairs of them (see
     :func:`_best_vanishing_family`), refined by the point of them all; without a pair that
     meets, the most supported line alone (the halfway line of a centre view), and so too,
-    with ``lone``, when that line outweighs the pair's family."""
+    with ``lone``, when that line outweighs the pair's family (support weighed by ``paint``
+    throughout)."""
     best = _best_vanishing_family(lines, tol, gap)
-    strongest = max(lines, key=lambda ln: ln.support)
+    strongest = max(lines, key=lambda ln: ln.support * ln.paint)
     if best is None:
         return [strongest]
     family = [ln for ln, k in zip(lines, best) if k]
-    if lone and strongest.support > sum(ln.support for ln in family):
+    if lone and strongest.support * strongest.paint > sum(ln.support * ln.paint
+                                                          for ln in family):
         return [strongest]
     vp = vanishing_point(family)
     ok = _angle_to_vp(lines, vp) <= tol

@@ -38,7 +38,6 @@ from .detection import (
 from .errors import DegenerateConfigurationError
 from .posts import fit_features, measure_reference_points, smoothed_gray
 from .refinement import (
-    LINE_ERROR_PX,
     angle_std_deg,
     line_fit_covariance,
     line_sample_variance,
@@ -113,8 +112,9 @@ CLOSE_SCORE = 0.75
 #: the other is predicted best (RMS across the post 2.4 px, against 2.7 with no post and 2.8
 #: with the post pinned) at about the weight this gives
 POINT_ERROR_PX = 2.5
-#: a joint camera must reproject each off-plane point within this (px; a point measured on the
-#: wrong edge lies farther) ...
+#: a joint camera must reproject each off-plane point within this distance (px): a point with
+#: POINT_ERROR_PX in each coordinate lies within it 86 % of the time before the joint fit draws
+#: the camera to it; a post found on the board behind it (6-9 px off on WC14) does not ...
 MAX_POINT_RESIDUAL_PX = 2.0 * POINT_ERROR_PX
 #: ... and the line samples within this factor of the lines-only camera's RMS
 LINE_RMS_SLACK = 1.5
@@ -463,7 +463,8 @@ def _five_point_joint(camera: Camera, keypoints: dict[str, tuple[float, float]],
     # shared along a line make that far more than a sample's own noise)
     per_sample = line_sample_variance(camera, matches.world, matches.image, matches.normals,
                                       matches.line_index)
-    per_sample = LINE_ERROR_PX ** 2 if per_sample is None else per_sample
+    if per_sample is None:  # (a registration has MIN_MATCHED samples: not seen)
+        raise DegenerateConfigurationError("too few line samples to weigh the points against")
     w_point = per_sample / POINT_ERROR_PX ** 2
     weights = np.concatenate([np.ones(len(matches.world)), np.full(2 * len(refs), w_point)])
     # a measured point is no outlier to be down-weighted like a stray line sample

@@ -23,8 +23,9 @@ entity paths are fixed by CONVENTIONS.md:
     frustum).
 ``plots/...``
     ``focal_px``, ``pan_deg``, ``tilt_deg``, ``roll_deg``, ``reproj_rms_px`` (``Scalars``);
-    ``plots/std/...`` the error bars of those of a result that has them (``FrameResult.std``:
-    ``focal_px``, ``pan_deg``, ``tilt_deg``, ``roll_deg``, ``cam_x``, ``cam_y``, ``cam_z``).
+    ``plots/std/...`` the standard deviations of a result that has them (``FrameResult.std``):
+    ``focal_px``, ``pan_deg``, ``tilt_deg``, ``roll_deg`` and the centre's ``cam_x``,
+    ``cam_y``, ``cam_z`` (m). CONVENTIONS.md does not list these; they are an addition.
 ``status``
     a text log line per frame (``ok``, ``no_fit``, ...).
 
@@ -520,7 +521,8 @@ class Recording:
 
         ``image`` is the frame, BGR (H, W, 3) or grey (H, W) uint8, or ``None``; ``result`` a
         :class:`~fivepoint_sports.pipeline.FrameResult` (or anything with its ``status``,
-        ``camera``, ``keypoints``, ``reference_points`` and ``reproj_rms_px``), or ``None``.
+        ``camera``, ``keypoints``, ``reference_points`` and ``reproj_rms_px``, and optionally
+        ``std``), or ``None``.
         A frame is drawn as calibrated when its status is ``ok`` and it has a camera; otherwise
         only the image (and the status) is logged and the per-frame geometry is cleared.
         ``image_size`` (w, h) is only needed without an image (default: twice the principal

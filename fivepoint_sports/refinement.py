@@ -341,19 +341,22 @@ def line_sample_variance(camera: Camera, world_points: Any, image_points: Any, n
                          line_index: Any, *, inlier_px: float = 3.0,
                          line_error_px: float = LINE_ERROR_PX) -> float | None:
     """The variance (px^2) per line sample that, were the samples independent, would give a
-    fit to them the spread :func:`line_fit_covariance` gives it: ``se2 + sa2 tr(B S^T S) / k``,
-    the mean of the eigenvalues of that covariance relative to ``B``, over the directions the
-    samples fix (``B`` a pseudo-inverse). What a line sample's unit weight stands for, for
-    weighing other measurements beside it; None without samples to model."""
+    fit to them the spread :func:`line_fit_covariance` gives it:
+    ``se2 + sa2 tr(B S^T S) / rank``, the mean of the eigenvalues of that covariance relative
+    to ``B``, over the ``rank`` directions the samples fix (``B`` a pseudo-inverse). What a
+    line sample's unit weight stands for, for weighing other measurements beside it; None
+    without samples to model."""
     model = _line_error_model(camera, world_points, image_points, normals, line_index,
                               inlier_px, 7, line_error_px)
     if model is None:
         return None
     se2, sa2, JtJ, S = model
-    scale = np.sqrt(np.maximum(JtJ.diagonal(), 1e-300))
-    B = np.linalg.pinv(JtJ / np.outer(scale, scale), rcond=SINGULAR_RATIO)
+    scale = np.sqrt(np.maximum(JtJ.diagonal(), 1e-300))  # as in line_fit_covariance
+    normal = JtJ / np.outer(scale, scale)
+    eig = np.linalg.eigvalsh(normal)
+    rank = int(np.sum(eig > SINGULAR_RATIO * eig[-1]))
+    B = np.linalg.pinv(normal, rcond=SINGULAR_RATIO)
     StS = S.T @ S / np.outer(scale, scale)
-    rank = np.linalg.matrix_rank(B)
     return se2 + sa2 * float(np.trace(B @ StS)) / max(rank, 1)
 
 

@@ -327,7 +327,8 @@ def test_a_shadows_bright_rim_does_not_take_the_touchlines_family() -> None:
     # broadcast's sharpening, passes for a painted line and meets the far touchline and the
     # boards' foot at a point of its own; with its support it outweighed the faint near
     # touchline in the shade and drew the family there. Its sides differ by four times its
-    # contrast (paint 0.24): weighed by that, the touchlines make the family
+    # contrast (paint 0.24): weighed by that, the touchlines make the family, and two short
+    # lines across them the other (the rim, alone, outweighed them too)
     img = _field(480, 960)
     yy, xx = np.mgrid[0:480, 0:960]
     edge = 330 - 80 * xx / 959
@@ -336,14 +337,20 @@ def test_a_shadows_bright_rim_does_not_take_the_touchlines_family() -> None:
     for y in (120, 140):  # the far touchline and the boards' foot
         cv2.line(img, (0, y), (959, y + 10), (235, 235, 235), 3, cv2.LINE_AA)
     cv2.line(img, (0, 440), (420, 444), (140, 160, 140), 3, cv2.LINE_AA)  # in the shade
+    for x0, x1 in ((560, 520), (760, 740)):  # across, in the sun
+        cv2.line(img, (x0, 160), (x1, 250), (235, 235, 235), 3, cv2.LINE_AA)
     frame = np.clip(img, 0, 255).astype(np.uint8)
     lines = painted_lines(detect_lines(line_evidence(frame)), frame)
-    assert len(lines) == 4
-    rim = min(lines, key=lambda ln: abs(ln.normal[1]))  # the steepest
-    near = max(lines, key=lambda ln: ln.midpoint[1])
+    assert len(lines) == 6
+    along = [ln for ln in lines if abs(ln.normal[1]) > 0.9]
+    rim = min(along, key=lambda ln: abs(ln.normal[1]))  # the steepest of them
+    near = max(along, key=lambda ln: ln.midpoint[1])
+    across = [ln for ln in lines if abs(ln.normal[1]) <= 0.9]
+    assert len(across) == 2
     assert rim.paint < 0.5 and all(ln.paint > 0.9 for ln in lines if ln is not rim)
-    a, _ = group_by_direction(lines, image_diagonal=math.hypot(480, 960))
+    a, b = group_by_direction(lines, image_diagonal=math.hypot(480, 960))
     assert len(a) == 3 and any(ln is near for ln in a) and all(ln is not rim for ln in a)
+    assert {id(ln) for ln in b} == {id(ln) for ln in across}
     for ln in lines:  # the same lines unweighed: the rim's family
         ln.paint = 1.0
     a, _ = group_by_direction(lines, image_diagonal=math.hypot(480, 960))

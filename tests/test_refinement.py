@@ -223,6 +223,10 @@ def test_the_line_fit_covariance_needs_lines_that_fix_the_camera(lines: list[int
     on = np.isin(idx, lines)
     assert on.sum() > 100
     assert line_fit_covariance(LINE_CAMERA, X[on], uv[on], n[on], idx[on]) is None
+    # what a sample stands for still comes over the directions they fix: on exact samples the
+    # floor's sa2 times at most the longest line's count
+    c = line_sample_variance(LINE_CAMERA, X[on], uv[on], n[on], idx[on])
+    assert 0 < c <= 0.75 ** 2 * np.bincount(idx[on]).max()
     on = np.isin(idx, [1, 3, 9, 11])  # two of each family fix it
     cov = line_fit_covariance(LINE_CAMERA, X[on], uv[on], n[on], idx[on])
     assert cov is not None and np.all(np.diag(cov) > 0)
