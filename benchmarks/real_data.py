@@ -111,6 +111,7 @@ from fivepoint_sports.evaluation import (  # noqa: E402
 from fivepoint_sports.export import camera_from_row, read_camera_csv  # noqa: E402
 from fivepoint_sports.geometry import homography_dlt  # noqa: E402
 from fivepoint_sports.pipeline import to_working_size  # noqa: E402
+from fivepoint_sports.refinement import STD_NAMES  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 DATA = REPO / ".." / "shared" / "data"
@@ -328,17 +329,13 @@ def score_camera(out: FrameOutcome, truth: Truth) -> None:
         out.z = std_ratios(out.camera, truth.camera, getattr(out.result, "std", {}))
 
 
-#: the keys of FrameResult.std, in the order of FrameOutcome.z
-STD_KEYS = ("focal_px", "cam_x", "cam_y", "cam_z", "pan_deg", "tilt_deg", "roll_deg")
-
-
 def std_ratios(est: Camera, truth: Camera, std: dict[str, float]) -> np.ndarray:
     """|estimate - truth| / reported std of focal, centre x, y, z, pan, tilt, roll (NaN where
     no std is reported)."""
     angles = angle_difference_deg(est.angles_deg, truth.angles_deg)
     err = np.abs(np.concatenate([[est.focal_px - truth.focal_px], est.centre - truth.centre,
                                  angles]))
-    sd = np.array([std.get(k, np.nan) for k in STD_KEYS], float)
+    sd = np.array([std.get(k, np.nan) for k in STD_NAMES], float)
     with np.errstate(all="ignore"):
         return np.where(sd > 0, err / sd, np.nan)
 

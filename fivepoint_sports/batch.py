@@ -23,6 +23,7 @@ import numpy as np
 from .camera import Camera
 from .courts import Court
 from .pipeline import FrameResult, calibrate_image
+from .refinement import STD_NAMES
 from .registration import ModelLines, model_lines
 from .sources import VIDEO_SUFFIXES, Frame, expand_inputs, read_frames
 from .tracking import Tracker
@@ -202,8 +203,7 @@ def calibrate_inputs(inputs: list[str], court: Court, *, principal_point: np.nda
 # -- rows as plain data ----------------------------------------------------------------------------
 #: the CSV's columns of the standard deviations (FrameResult.std): focal (px), centre (m),
 #: pan, tilt and roll (deg)
-STD_COLUMNS = ("std_focal_px", "std_cam_x", "std_cam_y", "std_cam_z", "std_pan_deg",
-               "std_tilt_deg", "std_roll_deg")
+STD_COLUMNS = tuple(f"std_{name}" for name in STD_NAMES)
 
 
 @dataclass

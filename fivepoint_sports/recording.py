@@ -60,6 +60,7 @@ import rerun.blueprint as rrb
 
 from .camera import Camera
 from .courts import Court
+from .refinement import STD_NAMES
 
 # -- entity paths (CONVENTIONS.md: fixed) -----------------------------------------------------
 BIRDSEYE_COURT = "birdseye/court"
@@ -82,8 +83,6 @@ WORLD_CAMERA = "world/camera"
 WORLD_PINHOLE = "world/camera/image"
 PLOTS = "plots"
 PLOT_NAMES = ("focal_px", "pan_deg", "tilt_deg", "roll_deg", "reproj_rms_px")
-#: the standard deviations plotted under ``plots/std`` (keys of ``FrameResult.std``)
-STD_PLOT_NAMES = ("focal_px", "pan_deg", "tilt_deg", "roll_deg", "cam_x", "cam_y", "cam_z")
 STATUS = "status"
 
 #: entities cleared recursively (they have per-frame children)
@@ -650,7 +649,7 @@ class Recording:
             if v is not None and math.isfinite(v):
                 log(f"{PLOTS}/{name}", rr.Scalars(float(v)))
         std = getattr(result, "std", None) or {}
-        for name in STD_PLOT_NAMES:
+        for name in STD_NAMES:
             v = std.get(name)
             if v is not None and math.isfinite(v):
                 log(f"{PLOTS}/std/{name}", rr.Scalars(float(v)))

@@ -199,6 +199,10 @@ def refine(camera: Camera, image_points: Any, world_points: Any, *, max_iteratio
     return refined
 
 
+#: the keys of :func:`angle_std_deg` (and of ``FrameResult.std``), in its order
+STD_NAMES = ("focal_px", "cam_x", "cam_y", "cam_z", "pan_deg", "tilt_deg", "roll_deg")
+
+
 def angle_std_deg(camera: Camera) -> dict[str, float]:
     """Standard deviations of focal, centre and pan/tilt/roll from ``camera.covariance``.
 
@@ -220,15 +224,7 @@ def angle_std_deg(camera: Camera) -> dict[str, float]:
     angle_cov = D @ cov[1:4, 1:4] @ D.T
     std = np.sqrt(np.clip(np.diag(cov), 0, None))
     a_std = np.sqrt(np.clip(np.diag(angle_cov), 0, None))
-    return {
-        "focal_px": float(std[0]),
-        "cam_x": float(std[4]),
-        "cam_y": float(std[5]),
-        "cam_z": float(std[6]),
-        "pan_deg": float(a_std[0]),
-        "tilt_deg": float(a_std[1]),
-        "roll_deg": float(a_std[2]),
-    }
+    return dict(zip(STD_NAMES, map(float, [std[0], *std[4:7], *a_std])))
 
 
 def refine_point_to_line(camera: Camera, world_points: Any, image_points: Any, normals: Any, *,
