@@ -322,9 +322,7 @@ def line_fit_covariance(camera: Camera, world_points: Any, image_points: Any, no
         return None
     se2, sa2, JtJ, S = model
     k = len(JtJ)
-    scale = np.sqrt(np.maximum(JtJ.diagonal(), 1e-300))  # parameters in comparable units
-    eig = np.linalg.eigvalsh(JtJ / np.outer(scale, scale))
-    if eig[0] <= SINGULAR_RATIO * eig[-1]:  # some combination of parameters is not fixed
+    if _scaled_normal(JtJ)[2] < k:  # some combination of parameters is not fixed
         return None
     B = np.linalg.inv(JtJ)
     block = se2 * B + sa2 * B @ (S.T @ S) @ B
@@ -347,13 +345,19 @@ def line_sample_variance(camera: Camera, world_points: Any, image_points: Any, n
     if model is None:
         return None
     se2, sa2, JtJ, S = model
-    scale = np.sqrt(np.maximum(JtJ.diagonal(), 1e-300))  # as in line_fit_covariance
-    normal = JtJ / np.outer(scale, scale)
-    eig = np.linalg.eigvalsh(normal)
-    rank = int(np.sum(eig > SINGULAR_RATIO * eig[-1]))
+    normal, scale, rank = _scaled_normal(JtJ)
     B = np.linalg.pinv(normal, rcond=SINGULAR_RATIO)
     StS = S.T @ S / np.outer(scale, scale)
     return se2 + sa2 * float(np.trace(B @ StS)) / max(rank, 1)
+
+
+def _scaled_normal(JtJ: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
+    """The normal matrix with its parameters in comparable units (unit diagonal), the scale of
+    each, and its rank: the eigenvalues above :data:`SINGULAR_RATIO` of the largest."""
+    scale = np.sqrt(np.maximum(JtJ.diagonal(), 1e-300))
+    normal = JtJ / np.outer(scale, scale)
+    eig = np.linalg.eigvalsh(normal)
+    return normal, scale, int(np.sum(eig > SINGULAR_RATIO * eig[-1]))
 
 
 def _line_error_model(camera: Camera, world_points: Any, image_points: Any, normals: Any,
