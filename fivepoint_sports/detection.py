@@ -133,6 +133,11 @@ class ImageLine:
     paint: float = 1.0
 
     @property
+    def painted_support(self) -> float:
+        """The support weighed by ``paint``: what the line votes for a vanishing point with."""
+        return self.support * self.paint
+
+    @property
     def homogeneous(self) -> np.ndarray:
         """(a, b, c) with a u + b v + c = 0."""
         return np.array([self.normal[0], self.normal[1], -self.offset])
@@ -805,7 +810,7 @@ def _best_vanishing_family(lines: list[ImageLine], tol: float, gap: float = 0.0
     L = np.array([ln.homogeneous for ln in lines])
     mids = np.array([ln.midpoint for ln in lines])
     dirs = np.array([ln.direction for ln in lines])
-    support = np.array([ln.support * ln.paint for ln in lines], float)
+    support = np.array([ln.painted_support for ln in lines], float)
     i, j = np.triu_indices(len(lines), 1)
     vps = np.cross(L[i], L[j])
     norm = np.linalg.norm(vps, axis=1)
@@ -832,12 +837,11 @@ def _vanishing_family(lines: list[ImageLine], tol: float, gap: float,
     with ``lone``, when that line outweighs the pair's family (support weighed by ``paint``
     throughout)."""
     best = _best_vanishing_family(lines, tol, gap)
-    strongest = max(lines, key=lambda ln: ln.support * ln.paint)
+    strongest = max(lines, key=lambda ln: ln.painted_support)
     if best is None:
         return [strongest]
     family = [ln for ln, k in zip(lines, best) if k]
-    if lone and strongest.support * strongest.paint > sum(ln.support * ln.paint
-                                                          for ln in family):
+    if lone and strongest.painted_support > sum(ln.painted_support for ln in family):
         return [strongest]
     vp = vanishing_point(family)
     ok = _angle_to_vp(lines, vp) <= tol
