@@ -35,6 +35,13 @@ def _fail(message: str) -> typer.Exit:
     return typer.Exit(1)
 
 
+def _check_output(path: Path | None, option: str) -> None:
+    """Fail before any work when ``path``, a file to write, is in no folder (what ``open``
+    would only find out at the end of a long run)."""
+    if path is not None and not path.parent.is_dir():
+        raise _fail(f"{option}: the folder {str(path.parent)!r} does not exist; create it first")
+
+
 # -- solve -----------------------------------------------------------------------------------------
 def _numbers(value: Any, n: int, field: str, source: str) -> np.ndarray:
     """``value`` as n finite floats, or a ValueError naming the file and field."""
@@ -254,8 +261,13 @@ def calibrate(
             [float(v) for v in principal_point.split(",")], 2, "--principal-point", "option")
     except (CourtFileError, ValueError) as exc:
         raise _fail(str(exc)) from None
+    _check_output(csv_path, "--csv")
+    _check_output(rrd, "--rrd")
     if debug_dir is not None:
-        debug_dir.mkdir(parents=True, exist_ok=True)
+        try:
+            debug_dir.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise _fail(f"--debug-dir: cannot create {str(debug_dir)!r} ({exc.strerror})") from None
     done: frozenset[tuple[str, int]] = frozenset()
     if resume and csv_path.exists():
         try:
@@ -263,8 +275,10 @@ def calibrate(
             done = frozenset((r["source"], int(r["frame"])) for r in read_camera_csv(csv_path)
                              if (r.get("frame") or "").isdigit()
                              and list(r.values())[-1] is not None)
-        except (OSError, KeyError, ValueError) as exc:
-            raise _fail(f"{csv_path}: cannot resume from it ({exc})") from None
+        except ValueError as exc:  # names the file
+            raise _fail(f"--resume: {exc}") from None
+        except OSError as exc:
+            raise _fail(f"--resume: cannot read {str(csv_path)!r} ({exc.strerror})") from None
     parallel = scheduler is not None or workers != 1
     if parallel and chunk_frames is None:
         chunk_frames = DEFAULT_CHUNK_FRAMES
@@ -295,10 +309,18 @@ def calibrate(
             if rrd is not None:
                 from .recording import Recording
 
-                recording = stack.enter_context(Recording(rrd, court_model, spawn=spawn,
-                                                          serve=serve))
-            out = stack.enter_context(CameraCsvWriter(csv_path, extra_columns=extra,
-                                                      append=resume))
+                try:
+                    recording = stack.enter_context(Recording(rrd, court_model, spawn=spawn,
+                                                              serve=serve))
+                except (OSError, RuntimeError) as exc:  # rerun reports a file it cannot create
+                    raise _fail(f"--rrd: {exc}") from None
+            try:
+                out = stack.enter_context(CameraCsvWriter(csv_path, extra_columns=extra,
+                                                          append=resume))
+            except ValueError as exc:  # --resume on another tool's CSV
+                raise _fail(f"--csv: {exc}") from None
+            except OSError as exc:
+                raise _fail(f"--csv: cannot write {str(csv_path)!r} ({exc.strerror})") from None
             stack.enter_context(progress)
             task = progress.add_task("calibrating", total=total, fps=0.0)
             t_start = time.perf_counter()
@@ -446,6 +468,7 @@ def simulate(
 
     if experiment not in ("fig17", "fig18"):
         raise _fail(f"unknown experiment {experiment!r}: use fig17 or fig18")
+    _check_output(plot, "--plot")
     studies = [("all points", None)] if experiment == "fig17" else \
         [(f"noise on {n} only", (i,)) for i, n in enumerate("ABCDE")]
     all_rows = []
@@ -482,7 +505,7 @@ def simulate(
                 for label, rows in all_rows:
                     stem = plot.with_name(f"{plot.stem}_{label.split()[2]}{plot.suffix}")
                     sim.plot_curves(rows, str(stem), title=f"Chen 2016, Fig. 18: {label}")
-        except RuntimeError as exc:
+        except (RuntimeError, OSError) as exc:
             raise _fail(str(exc)) from None
         console.print(f"plot written to {plot}")
 

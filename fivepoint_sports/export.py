@@ -85,6 +85,9 @@ class CameraCsvWriter:
             with open(self.path, newline="") as fh:  # go on with the file's own columns
                 header = next(csv.reader(fh), None)
             if header:
+                missing = missing_columns(header)
+                if missing:
+                    raise ValueError(f"{self.path}: cannot append to it: {missing}")
                 self.columns = header
             else:  # killed while writing the header: start the file afresh
                 self._append = False
@@ -135,7 +138,22 @@ def _drop_partial_last_line(path: Path) -> None:
             fh.truncate(data.rfind(b"\n") + 1)
 
 
+def missing_columns(header: Iterable[str]) -> str:
+    """Why ``header`` is not a camera CSV's (the CONVENTIONS.md columns it lacks), or ``""``."""
+    have = set(header)
+    missing = [c for c in CSV_COLUMNS if c not in have]
+    if not missing:
+        return ""
+    return ("not a camera CSV: its header has no " + ", ".join(missing[:4])
+            + (f" (and {len(missing) - 4} more)" if len(missing) > 4 else ""))
+
+
 def read_camera_csv(path: str | Path) -> list[dict[str, str]]:
-    """All rows of a camera CSV as dicts of strings."""
+    """All rows of a camera CSV as dicts of strings (none for an empty file); a ValueError
+    if its header lacks one of :data:`CSV_COLUMNS`."""
     with open(path, newline="") as fh:
-        return list(csv.DictReader(fh))
+        reader = csv.DictReader(fh)
+        missing = "" if reader.fieldnames is None else missing_columns(reader.fieldnames)
+        if missing:
+            raise ValueError(f"{path}: {missing}")
+        return list(reader)

@@ -162,3 +162,34 @@ def test_courts_unknown_and_malformed(tmp_path: Path) -> None:
     result = runner.invoke(app, ["courts", str(bad)])
     assert result.exit_code == 1
     assert "futsal.yaml" in result.output and "description" in result.output
+
+
+SAMPLE_FRAME = Path(__file__).resolve().parents[1] / "samples" / "soccer_frame.jpg"
+
+
+@pytest.mark.parametrize(
+    ("option", "message"),
+    [
+        (["--csv", "{missing}/c.csv"], "--csv: the folder"),
+        (["--csv", "{tmp}/c.csv", "--rrd", "{missing}/c.rrd"], "--rrd: the folder"),
+        (["--csv", "{tmp}/c.csv", "--debug-dir", "{file}/debug"], "--debug-dir: cannot create"),
+        (["--csv", "{file}", "--resume"], "--resume: "),
+    ],
+)
+def test_calibrate_bad_outputs_fail_before_any_work(tmp_path: Path, option: list[str],
+                                                     message: str) -> None:
+    other = tmp_path / "other.csv"  # another tool's CSV: never appended to
+    other.write_text("name,score\nx,1\n")
+    args = [a.format(missing=tmp_path / "no_such_folder", tmp=tmp_path, file=other)
+            for a in option]
+    result = runner.invoke(app, ["calibrate", str(SAMPLE_FRAME), "--court", "soccer", *args])
+    assert result.exit_code == 1, result.output
+    assert message in result.output and "Traceback" not in result.output
+    assert other.read_text() == "name,score\nx,1\n"
+    assert not (tmp_path / "c.csv").exists()  # failed before any frame
+
+
+def test_simulate_plot_into_a_missing_folder_fails_first(tmp_path: Path) -> None:
+    result = runner.invoke(app, ["simulate", "--trials", "100000", "--plot",
+                                 str(tmp_path / "nowhere" / "fig.png")])
+    assert result.exit_code == 1 and "--plot: the folder" in result.output  # no 100000 trials

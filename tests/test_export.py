@@ -74,3 +74,17 @@ def test_appending_to_a_file_killed_in_its_header_starts_it_afresh(tmp_path: Pat
         out.write(source="a.jpg", frame=0, camera=CAM, method="homography")
     rows = read_camera_csv(path)
     assert len(rows) == 1 and rows[0]["method"] == "homography"
+
+
+def test_another_tool_s_csv_is_neither_appended_to_nor_read(tmp_path: Path) -> None:
+    path = tmp_path / "other.csv"
+    path.write_text("name,score\nx,1\n")
+    with pytest.raises(ValueError, match="not a camera CSV: its header has no source, frame"):
+        with CameraCsvWriter(path, append=True):
+            pass
+    assert path.read_text() == "name,score\nx,1\n"  # untouched
+    with pytest.raises(ValueError, match=r"other.csv: not a camera CSV.*\(and 20 more\)"):
+        read_camera_csv(path)
+    empty = tmp_path / "empty.csv"
+    empty.write_text("")
+    assert read_camera_csv(empty) == []
