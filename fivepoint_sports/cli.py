@@ -55,6 +55,17 @@ def _numbers(value: Any, n: int, field: str, source: str) -> np.ndarray:
     return arr
 
 
+def _pixel_pair(text: str, option: str) -> np.ndarray:
+    """``"cx,cy"`` as two finite floats, or a ValueError naming the option."""
+    try:
+        values = np.array([float(v) for v in text.split(",")])
+    except ValueError:
+        values = np.array([])
+    if values.shape != (2,) or not np.isfinite(values).all():
+        raise ValueError(f"{option} must be two numbers in pixels, like 640,360; got {text!r}")
+    return values
+
+
 def _court_arg(name_or_path: str, params: Any = None, source: str = "") -> Court:
     """A court by name or YAML path; CourtFileError (a ValueError) says what is wrong."""
     if params is not None and not isinstance(params, dict):
@@ -257,8 +268,8 @@ def calibrate(
 
     try:
         court_model = load_court(court)
-        pp = None if principal_point is None else _numbers(
-            [float(v) for v in principal_point.split(",")], 2, "--principal-point", "option")
+        pp = None if principal_point is None else _pixel_pair(principal_point,
+                                                              "--principal-point")
     except (CourtFileError, ValueError) as exc:
         raise _fail(str(exc)) from None
     _check_output(csv_path, "--csv")

@@ -27,26 +27,31 @@ class Frame:
 
 def expand_inputs(inputs: list[str]) -> list[str]:
     """Folders become their images and videos (sorted), globs their matches; other names stay
-    as they are (a missing one is reported when read)."""
+    as they are, and so do a folder or glob with nothing in it (each is reported when read:
+    a user's input never vanishes from the output)."""
     out: list[str] = []
     for item in inputs:
         p = Path(item)
+        found = [item]
         if p.is_dir():
-            out.extend(str(f) for f in sorted(p.iterdir())
-                       if f.suffix.lower() in IMAGE_SUFFIXES | VIDEO_SUFFIXES)
+            found = [str(f) for f in sorted(p.iterdir())
+                     if f.suffix.lower() in IMAGE_SUFFIXES | VIDEO_SUFFIXES] or found
         elif any(ch in item for ch in "*?[") and not p.exists():
-            out.extend(sorted(glob.glob(item)))
-        else:
-            out.append(item)
+            found = sorted(glob.glob(item)) or found
+        out.extend(found)
     return out
 
 
 def read_frames(path: str, start: int = 0) -> Iterator[Frame]:
     """The frames of an image or video file, from frame ``start``; a file that is missing or
-    unreadable yields one Frame with ``error`` set (a truncated video ends early)."""
+    unreadable yields one Frame with ``error`` set (a truncated video ends early); so does a
+    folder (``no_images``: :func:`expand_inputs` leaves only one without images or videos)."""
     p = Path(path)
     if not p.exists():
         yield Frame(path, 0, None, None, "missing")
+        return
+    if p.is_dir():
+        yield Frame(path, 0, None, None, "no_images")
         return
     if p.suffix.lower() not in VIDEO_SUFFIXES:
         image = cv2.imread(str(p), cv2.IMREAD_COLOR)

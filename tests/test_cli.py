@@ -12,6 +12,7 @@ import yaml
 from typer.testing import CliRunner
 
 from fivepoint_sports.cli import app
+from fivepoint_sports.export import read_camera_csv
 from fivepoint_sports.simulation import paper_camera, paper_points
 
 runner = CliRunner(env={"COLUMNS": "200"})
@@ -193,3 +194,23 @@ def test_simulate_plot_into_a_missing_folder_fails_first(tmp_path: Path) -> None
     result = runner.invoke(app, ["simulate", "--trials", "100000", "--plot",
                                  str(tmp_path / "nowhere" / "fig.png")])
     assert result.exit_code == 1 and "--plot: the folder" in result.output  # no 100000 trials
+
+
+def test_an_input_with_no_frames_gets_a_row_and_a_failing_exit(tmp_path: Path) -> None:
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "empty" / "notes.txt").write_text("no images here")
+    out = tmp_path / "c.csv"
+    nothing = str(tmp_path / "nothing*.jpg")  # a glob that matches nothing
+    result = runner.invoke(app, ["calibrate", str(tmp_path / "empty"), nothing,
+                                 str(SAMPLE_FRAME), "--court", "soccer", "--csv", str(out)])
+    assert result.exit_code == 1 and "Traceback" not in result.output
+    rows = {Path(r["source"]).name: r["status"] for r in read_camera_csv(out)}
+    assert rows == {"empty": "no_images", "nothing*.jpg": "missing", "soccer_frame.jpg": "ok"}
+
+
+@pytest.mark.parametrize("value", ["1,x", "640", "1,2,3", "nan,360"])
+def test_calibrate_bad_principal_point(tmp_path: Path, value: str) -> None:
+    result = runner.invoke(app, ["calibrate", str(SAMPLE_FRAME), "--court", "soccer", "--csv",
+                                 str(tmp_path / "c.csv"), "--principal-point", value])
+    assert result.exit_code == 1 and "Traceback" not in result.output
+    assert "--principal-point must be two numbers" in result.output
