@@ -288,7 +288,7 @@ class FrameOutcome:
     kp_errors: list[float] = field(default_factory=list)
     reproj_errors: list[float] = field(default_factory=list)
     #: |error| / reported std of focal, cam x, y, z, pan, tilt, roll (NaN without a std)
-    z: np.ndarray = field(default_factory=lambda: np.full(7, np.nan))
+    std_ratio: np.ndarray = field(default_factory=lambda: np.full(7, np.nan))
 
     @property
     def ok(self) -> bool:
@@ -326,7 +326,7 @@ def score_camera(out: FrameOutcome, truth: Truth) -> None:
         e = camera_errors(out.camera, truth.camera)
         out.focal_rel, out.position_m, out.rotation_deg = (e["focal_rel"], e["position_m"],
                                                            e["rotation_deg"])
-        out.z = std_ratios(out.camera, truth.camera, getattr(out.result, "std", {}))
+        out.std_ratio = std_ratios(out.camera, truth.camera, getattr(out.result, "std", {}))
 
 
 def std_ratios(est: Camera, truth: Camera, std: dict[str, float]) -> np.ndarray:
@@ -721,7 +721,9 @@ def wc14_rows(name: str, outs: list[FrameOutcome], with_time: bool) -> list[Row]
     for key, label, target in (("iou_part", "IoU_part", TARGETS["wc14_iou_part"]),
                                ("iou_whole", "IoU_whole", TARGETS["wc14_iou_whole"])):
         calibrated = [getattr(o, key) for o in outs if o.ok]
-        all0 = [getattr(o, key) if o.ok else 0.0 for o in outs]
+        # an IoU that could not be computed (NaN) scores 0 too: summarise would skip it
+        all0 = [getattr(o, key) if o.ok and math.isfinite(getattr(o, key)) else 0.0
+                for o in outs]
         for label2, vals, check in (("calibrated frames", calibrated, False),
                                     ("failures as 0", all0, True)):
             s = summarise(vals)
@@ -828,7 +830,8 @@ def render_rows(sport: str, outs: list[FrameOutcome]) -> list[Row]:
 def coverage_row(name: str, outs: list[FrameOutcome], what: str = "truth") -> Row:
     """How often the truth lies within 1 and 2 reported std (68 and 95 % for honest error
     bars, Gaussian errors): of the focal length, the centre's axes, the angles."""
-    z = np.array([o.z for o in outs if o.ok and np.isfinite(o.z).any()]).reshape(-1, 7)
+    z = np.array([o.std_ratio for o in outs if o.ok and np.isfinite(o.std_ratio).any()]
+                 ).reshape(-1, 7)
     label = f"error bars: {what} within 1 / 2 std (68 / 95 if honest)"
     if not len(z):
         return Row(name, label, "-")
