@@ -388,6 +388,8 @@ def calibrate(
         raise typer.Exit(130) from None
     except ParallelError as exc:
         raise _fail(f"{exc}; every frame done is in {csv_path} (--resume goes on)") from None
+    except OSError as exc:  # a disk full, a folder gone: the rows written so far stay
+        raise _fail(f"{exc}; every frame done is in {csv_path} (--resume goes on)") from None
     if not quiet:
         summary = ", ".join(f"{k}: {v}" for k, v in sorted(counts.items()))
         console.print(f"{sum(counts.values())} frames -> {csv_path} ({summary})"

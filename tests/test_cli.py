@@ -214,3 +214,20 @@ def test_calibrate_bad_principal_point(tmp_path: Path, value: str) -> None:
                                  str(tmp_path / "c.csv"), "--principal-point", value])
     assert result.exit_code == 1 and "Traceback" not in result.output
     assert "--principal-point must be two numbers" in result.output
+
+
+def test_a_write_failing_mid_run_keeps_the_rows_done(tmp_path: Path,
+                                                     monkeypatch: pytest.MonkeyPatch) -> None:
+    import fivepoint_sports.batch as batch
+
+    def disk_full(*args: object, **kwargs: object) -> None:
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(batch, "debug_picture", disk_full)
+    out = tmp_path / "c.csv"
+    result = runner.invoke(app, ["calibrate", str(SAMPLE_FRAME), str(SAMPLE_FRAME), "--court",
+                                 "soccer", "--csv", str(out), "--debug-dir", str(tmp_path / "d")])
+    assert result.exit_code == 1 and "Traceback" not in result.output
+    assert "No space left on device" in result.output and "--resume goes on" in result.output
+    rows = read_camera_csv(out)
+    assert len(rows) == 1 and rows[0]["status"] == "ok"  # the row is written before the picture
