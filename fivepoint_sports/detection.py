@@ -160,6 +160,20 @@ class ImageLine:
         return self.endpoints.mean(axis=0)
 
 
+def mask_nonzero(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``np.nonzero`` of a 2-D bool or uint8 mask, (rows, cols) in the same row-major order, by
+    ``cv2.findNonZero``: two to three times faster on a full frame, where it runs several
+    times a frame."""
+    if mask.ndim != 2 or mask.dtype not in (np.bool_, np.uint8):
+        return np.nonzero(mask)  # type: ignore[return-value]
+    points = cv2.findNonZero(np.ascontiguousarray(mask).view(np.uint8))
+    if points is None:
+        empty = np.zeros(0, np.intp)
+        return empty, empty.copy()
+    cols, rows = points.reshape(-1, 2).astype(np.intp).T.copy()
+    return rows, cols
+
+
 def to_gray(image: np.ndarray) -> np.ndarray:
     """float32 luminance of a BGR or grey image."""
     if image.ndim == 2:
@@ -471,14 +485,14 @@ def line_evidence(image: np.ndarray, court: Court | None = None,
         threshold = math.inf
     candidates = (strength > threshold) & field_mask
     # normals only where a line pixel may be: computing them everywhere costs more than the ridge
-    ys, xs = np.nonzero(candidates)
+    ys, xs = mask_nonzero(candidates)
     normal = _normals_at(which, hessians, ys, xs, gray.shape)
     pixels = _non_max_suppression(strength, normal, ys, xs)
     # a grey frame's lines can be as faint as its shade's edges (VNL): no two-sided test there
     colour = not (image.ndim == 2 or _is_grey(image))
     smooth = smooth_luminance(image, gray) if colour or side_contrast is not None else None
     if side_contrast is not None:
-        ys, xs = np.nonzero(pixels)
+        ys, xs = mask_nonzero(pixels)
         scale = np.asarray(RIDGE_SCALES, np.float32)[which]
         pixels[ys, xs] = darker_on_both_sides(smooth, ys, xs, normal, scale, side_contrast)
     # the frame's own border (and black bars) ring the blur: no court line there
@@ -617,7 +631,7 @@ def detect_lines(evidence: LineEvidence, max_lines: int = 24,
     normal = np.column_stack([-d[:, 1], d[:, 0]]) / length[:, None]
     mids = 0.5 * (p + q)
     order = np.argsort(-length)
-    ys, xs = np.nonzero(evidence.pixels)
+    ys, xs = mask_nonzero(evidence.pixels)
     all_pts = np.column_stack([xs, ys]).astype(np.float64)
     all_normals = evidence.normal[ys, xs].astype(np.float64)
     used = np.zeros(len(segs), bool)
@@ -748,7 +762,7 @@ def lines_on_surface(lines: list[ImageLine], evidence: LineEvidence,
             kept.append(ln)
             continue
         if surface is None:  # the surface's colour: the median over a sample of its mask
-            ys, xs = np.nonzero(evidence.field)
+            ys, xs = mask_nonzero(evidence.field)
             surface = np.median(chroma(np.column_stack([xs, ys])[::50]), axis=0)
         # each side: the closest to the surface's colour of the medians 4, 7 and 10 px away
         sides = [min(float(np.median(np.linalg.norm(
@@ -1008,7 +1022,7 @@ def _consensus_ellipse(pts: np.ndarray, normals: np.ndarray, tol_px: float,
 def ellipse_pixels(ellipse: ImageEllipse, evidence: LineEvidence, tol_px: float = 2.0
                    ) -> np.ndarray:
     """(N, 2) line pixels on the ellipse (:func:`_on_conic`)."""
-    ys, xs = np.nonzero(evidence.pixels)
+    ys, xs = mask_nonzero(evidence.pixels)
     pts = np.column_stack([xs, ys]).astype(np.float64)
     on = _on_conic(ellipse.conic, pts, evidence.normal[ys, xs].astype(np.float64), tol_px)
     return pts[on]
@@ -1062,7 +1076,7 @@ def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float
             cv2.line(free_mask.view(np.uint8), tuple(e[0]), tuple(e[1]), 0, 7)
     grown = cv2.dilate(free_mask.astype(np.uint8), np.ones((3, 3), np.uint8))
     n, labels, stats, _ = cv2.connectedComponentsWithStats(grown, connectivity=8)
-    ys, xs = np.nonzero(free_mask)
+    ys, xs = mask_nonzero(free_mask)
     pts = np.column_stack([xs, ys]).astype(np.float64)
     normals = evidence.normal[ys, xs].astype(np.float64)
     if len(pts) < 50:
