@@ -24,6 +24,7 @@ from fivepoint_sports.detection import (
     hough_segments,
     line_evidence,
     lines_on_surface,
+    mask_nonzero,
     painted_lines,
     ridge_strength,
     surface_margin,
@@ -517,3 +518,14 @@ def test_a_lone_line_outweighs_a_family_of_short_strays() -> None:
     strays = [_line(s.endpoints[0], s.endpoints[1], 300) for s in strays]
     a, b = group_by_direction(family + strays + [halfway], image_diagonal=1468.6)
     assert len(b) == 2 and all(any(ln is s for s in strays) for ln in b)
+
+
+@pytest.mark.parametrize("kind", ["bool", "uint8", "empty", "strided", "float"])
+def test_mask_nonzero_is_np_nonzero(kind: str) -> None:
+    rng = np.random.default_rng(3)
+    mask = rng.random((37, 53)) < 0.2
+    mask = {"bool": mask, "uint8": mask.astype(np.uint8) * 7, "empty": np.zeros_like(mask),
+            "strided": mask[::2, 1::3], "float": mask * 0.5}[kind]
+    for got, want in zip(mask_nonzero(mask), np.nonzero(mask), strict=True):
+        assert got.dtype == want.dtype
+        np.testing.assert_array_equal(got, want)
