@@ -81,16 +81,12 @@ class CameraCsvWriter:
 
     def __enter__(self) -> CameraCsvWriter:
         if self._append:
-            _drop_partial_last_line(self.path)
-            with open(self.path, newline="") as fh:  # go on with the file's own columns
-                header = next(csv.reader(fh), None)
-            if header:
-                missing = missing_columns(header)
-                if missing:
-                    raise ValueError(f"{self.path}: cannot append to it: {missing}")
-                self.columns = header
-            else:  # killed while writing the header: start the file afresh
+            header = _header(self.path)  # judged before the file is touched
+            if header is None:  # killed while writing our header: start the file afresh
                 self._append = False
+            else:
+                _drop_partial_last_line(self.path)
+                self.columns = header  # go on with the file's own columns
         self._file = open(self.path, "a" if self._append else "w", newline="")  # noqa: SIM115
         self._writer = csv.DictWriter(self._file, fieldnames=self.columns, extrasaction="ignore")
         if not self._append:
@@ -138,6 +134,26 @@ def _drop_partial_last_line(path: Path) -> None:
             fh.truncate(data.rfind(b"\n") + 1)
 
 
+def _header(path: Path) -> list[str] | None:
+    """The columns of a camera CSV to append to, or None where its header line was cut short
+    (a run killed while writing it); a ValueError for any other file."""
+    with open(path, "rb") as fh:
+        first = fh.readline()
+    try:
+        text = first.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a camera CSV (not UTF-8 text)") from None
+    if not text.endswith("\n"):
+        if ",".join(CSV_COLUMNS).startswith(text):
+            return None
+        raise ValueError(f"{path}: not a camera CSV: its first line is cut short")
+    header = next(csv.reader([text]), [])
+    missing = missing_columns(header)
+    if missing:
+        raise ValueError(f"{path}: {missing}")
+    return header
+
+
 def missing_columns(header: Iterable[str]) -> str:
     """Why ``header`` is not a camera CSV's (the CONVENTIONS.md columns it lacks), or ``""``."""
     have = set(header)
@@ -150,10 +166,14 @@ def missing_columns(header: Iterable[str]) -> str:
 
 def read_camera_csv(path: str | Path) -> list[dict[str, str]]:
     """All rows of a camera CSV as dicts of strings (none for an empty file); a ValueError
-    if its header lacks one of :data:`CSV_COLUMNS`."""
-    with open(path, newline="") as fh:
-        reader = csv.DictReader(fh)
-        missing = "" if reader.fieldnames is None else missing_columns(reader.fieldnames)
-        if missing:
-            raise ValueError(f"{path}: {missing}")
-        return list(reader)
+    naming the file if it is not one: a header without one of :data:`CSV_COLUMNS`, bytes that
+    are not UTF-8, a field the csv module refuses."""
+    try:
+        with open(path, newline="", encoding="utf-8-sig") as fh:
+            reader = csv.DictReader(fh)
+            missing = "" if reader.fieldnames is None else missing_columns(reader.fieldnames)
+            if missing:
+                raise ValueError(missing)
+            return list(reader)
+    except (ValueError, csv.Error) as exc:  # UnicodeDecodeError is a ValueError
+        raise ValueError(f"{path}: {exc}") from None

@@ -88,3 +88,31 @@ def test_another_tool_s_csv_is_neither_appended_to_nor_read(tmp_path: Path) -> N
     empty = tmp_path / "empty.csv"
     empty.write_text("")
     assert read_camera_csv(empty) == []
+
+
+@pytest.mark.parametrize("content", ["name,score\nx,1\ny,2", "name,score", "\xff\xfe,\n"])
+def test_another_tool_s_file_is_refused_before_it_is_touched(tmp_path: Path,
+                                                             content: str) -> None:
+    path = tmp_path / "other.csv"
+    path.write_bytes(content.encode("latin-1"))
+    with pytest.raises(ValueError, match="other.csv: not a camera CSV"):
+        with CameraCsvWriter(path, append=True):
+            pass
+    assert path.read_bytes() == content.encode("latin-1")
+
+
+def test_reading_names_the_file_for_what_is_no_csv_and_takes_a_bom(tmp_path: Path) -> None:
+    path = tmp_path / "cams.csv"
+    with CameraCsvWriter(path) as out:
+        out.write(source="a.jpg", frame=0, camera=CAM)
+    bom = tmp_path / "bom.csv"
+    bom.write_bytes(b"\xef\xbb\xbf" + path.read_bytes())  # as a spreadsheet saves it
+    assert read_camera_csv(bom)[0]["source"] == "a.jpg"
+    binary = tmp_path / "binary.csv"
+    binary.write_bytes(b"\xff\xd8\xff\xe0" * 10)
+    with pytest.raises(ValueError, match="binary.csv: .*codec can't decode"):
+        read_camera_csv(binary)
+    huge = tmp_path / "huge.csv"
+    huge.write_text(",".join(CSV_COLUMNS) + "\n" + "x" * 200_000 + "\n")
+    with pytest.raises(ValueError, match="huge.csv: field larger than field limit"):
+        read_camera_csv(huge)
