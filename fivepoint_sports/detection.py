@@ -162,8 +162,8 @@ class ImageLine:
 
 def mask_nonzero(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``np.nonzero`` of a 2-D bool or uint8 mask, (rows, cols) in the same row-major order, by
-    ``cv2.findNonZero``: two to three times faster on a full frame, where it runs several
-    times a frame."""
+    ``cv2.findNonZero``: on a frame's sparse line pixels (1.5 %) 0.3 ms against 2.5 ms, several
+    times a frame. On a dense mask (the surface, 68 %) it is the slower: use np.nonzero."""
     if mask.ndim != 2 or mask.dtype not in (np.bool_, np.uint8):
         return np.nonzero(mask)  # type: ignore[return-value]
     points = cv2.findNonZero(np.ascontiguousarray(mask).view(np.uint8))
@@ -762,7 +762,7 @@ def lines_on_surface(lines: list[ImageLine], evidence: LineEvidence,
             kept.append(ln)
             continue
         if surface is None:  # the surface's colour: the median over a sample of its mask
-            ys, xs = mask_nonzero(evidence.field)
+            ys, xs = np.nonzero(evidence.field)
             surface = np.median(chroma(np.column_stack([xs, ys])[::50]), axis=0)
         # each side: the closest to the surface's colour of the medians 4, 7 and 10 px away
         sides = [min(float(np.median(np.linalg.norm(
