@@ -269,12 +269,14 @@ class FrameRecord:
 
 def debug_picture(debug_dir: str | Path, frame: Frame, result: FrameResult,
                   court: Court) -> Path:
-    """Write the debug sheet of a frame (``<stem>[_<frame>].jpg``) and return its path."""
+    """Write the debug sheet of a frame (``<stem>[_<frame>].jpg``) and return its path; an
+    OSError where it cannot be written (``cv2.imwrite`` only returns False)."""
     from .visualisation import draw_debug
 
     stem = Path(frame.source).stem + (f"_{frame.index:06d}" if frame.index else "")
     path = Path(debug_dir) / f"{stem}.jpg"
-    cv2.imwrite(str(path), draw_debug(frame.image, result, court))
+    if not cv2.imwrite(str(path), draw_debug(frame.image, result, court)):
+        raise OSError(f"cannot write the debug picture {str(path)!r}")
     return path
 
 

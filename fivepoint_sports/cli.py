@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 import time
 from pathlib import Path
 from typing import Annotated, Any
@@ -18,6 +19,7 @@ from rich.table import Table
 
 from .calibration import CalibrationResult, calibrate_points
 from .courts import Court, CourtFileError, court_table, draw_birdseye, list_courts, load_court
+from .sources import IMAGE_SUFFIXES, INPUT_ERRORS, expand_inputs
 
 app = typer.Typer(
     help="Sports-broadcast camera calibration from court points (Chen 2016).",
@@ -25,8 +27,9 @@ app = typer.Typer(
     add_completion=False,
     pretty_exceptions_enable=False,
 )
-console = Console()
-err_console = Console(stderr=True)
+# no emoji codes: a file named clip:fire:.jpg is printed as it is
+console = Console(emoji=False)
+err_console = Console(stderr=True, emoji=False)
 
 
 def _fail(message: str) -> typer.Exit:
@@ -35,11 +38,45 @@ def _fail(message: str) -> typer.Exit:
     return typer.Exit(1)
 
 
-def _check_output(path: Path | None, option: str) -> None:
-    """Fail before any work when ``path``, a file to write, is in no folder (what ``open``
-    would only find out at the end of a long run)."""
-    if path is not None and not path.parent.is_dir():
-        raise _fail(f"{option}: the folder {str(path.parent)!r} does not exist; create it first")
+#: what matplotlib writes without extra packages
+PLOT_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
+
+
+def _check_output(path: Path | None, option: str, suffixes: tuple[str, ...] = ()) -> None:
+    """Fail before any work when ``path``, a file to write, is in no folder or (with
+    ``suffixes``) of a kind that cannot be written, rather than after it."""
+    if path is None:
+        return
+    parent = path.parent
+    if not parent.is_dir():
+        raise _fail(f"{option}: {str(parent)!r} is not a folder" if parent.exists() else
+                    f"{option}: the folder {str(parent)!r} does not exist; create it first")
+    if suffixes and path.suffix.lower() not in suffixes:
+        raise _fail(f"{option}: {str(path)!r} must end in one of {', '.join(suffixes)}")
+
+
+def _check_not_an_input(outputs: list[tuple[str, Path | None]], inputs: list[str]) -> None:
+    """Fail where an output file is one of the inputs (writing it would destroy it), or two
+    outputs are the same file."""
+    seen: dict[Path, str] = {}
+    for option, path in outputs:
+        if path is None:
+            continue
+        target = path.resolve()
+        if any(Path(item).resolve() == target for item in inputs):
+            raise _fail(f"{option}: {str(path)!r} is one of the inputs; writing it would "
+                        "destroy it")
+        if target in seen:
+            raise _fail(f"{option} and {seen[target]} are the same file {str(path)!r}")
+        seen[target] = option
+
+
+def _is_done(row: dict[str, str | None]) -> bool:
+    """Whether ``--resume`` may skip the frame of a camera CSV row: a whole row (one cut short
+    by a killed run has no last field) of a frame that was read. A row of an input that was
+    missing or unreadable is tried again, and the new row follows it."""
+    return (re.fullmatch(r"[0-9]+", row.get("frame") or "") is not None
+            and list(row.values())[-1] is not None and row.get("status") not in INPUT_ERRORS)
 
 
 # -- solve -----------------------------------------------------------------------------------------
@@ -206,7 +243,9 @@ def calibrate(
                                                   "finish, in order, without the image.",
                                              dir_okay=False)] = None,
     resume: Annotated[bool, typer.Option(help="Continue an interrupted run: keep the CSV's "
-                                              "rows and calibrate only the frames missing.")
+                                              "rows and calibrate only the frames missing "
+                                              "(and the inputs that were missing or "
+                                              "unreadable: their new rows follow the old).")
                       ] = False,
     track: Annotated[bool, typer.Option(help="Track from frame to frame within a clip (cold "
                                              "detection after cuts).")] = True,
@@ -274,22 +313,21 @@ def calibrate(
         raise _fail(str(exc)) from None
     _check_output(csv_path, "--csv")
     _check_output(rrd, "--rrd")
+    _check_not_an_input([("--csv", csv_path), ("--rrd", rrd)], expand_inputs(inputs))
+    done: frozenset[tuple[str, int]] = frozenset()
+    if resume and csv_path.exists():
+        try:
+            done = frozenset((r["source"], int(r["frame"])) for r in read_camera_csv(csv_path)
+                             if _is_done(r))
+        except ValueError as exc:  # names the file
+            raise _fail(f"--resume: {exc}") from None
+        except OSError as exc:
+            raise _fail(f"--resume: cannot read {str(csv_path)!r} ({exc.strerror})") from None
     if debug_dir is not None:
         try:
             debug_dir.mkdir(parents=True, exist_ok=True)
         except OSError as exc:
             raise _fail(f"--debug-dir: cannot create {str(debug_dir)!r} ({exc.strerror})") from None
-    done: frozenset[tuple[str, int]] = frozenset()
-    if resume and csv_path.exists():
-        try:
-            # a row cut short by a killed run has no last field: its frame is not done
-            done = frozenset((r["source"], int(r["frame"])) for r in read_camera_csv(csv_path)
-                             if (r.get("frame") or "").isdigit()
-                             and list(r.values())[-1] is not None)
-        except ValueError as exc:  # names the file
-            raise _fail(f"--resume: {exc}") from None
-        except OSError as exc:
-            raise _fail(f"--resume: cannot read {str(csv_path)!r} ({exc.strerror})") from None
     parallel = scheduler is not None or workers != 1
     if parallel and chunk_frames is None:
         chunk_frames = DEFAULT_CHUNK_FRAMES
@@ -317,6 +355,12 @@ def calibrate(
         with ExitStack() as stack:
             if runner is not None:
                 stack.enter_context(runner)
+            try:  # the CSV first: its errors are the likelier, and leave no recording behind
+                out = stack.enter_context(CameraCsvWriter(csv_path, extra_columns=extra,
+                                                          append=resume))
+            except (OSError, ValueError) as exc:  # ValueError: changed since --resume read it
+                raise _fail(f"--csv: cannot write {str(csv_path)!r} "
+                            f"({getattr(exc, 'strerror', None) or exc})") from None
             if rrd is not None:
                 from .recording import Recording
 
@@ -325,13 +369,6 @@ def calibrate(
                                                               serve=serve))
                 except (OSError, RuntimeError) as exc:  # rerun reports a file it cannot create
                     raise _fail(f"--rrd: {exc}") from None
-            try:
-                out = stack.enter_context(CameraCsvWriter(csv_path, extra_columns=extra,
-                                                          append=resume))
-            except ValueError as exc:  # --resume on another tool's CSV
-                raise _fail(f"--csv: {exc}") from None
-            except OSError as exc:
-                raise _fail(f"--csv: cannot write {str(csv_path)!r} ({exc.strerror})") from None
             stack.enter_context(progress)
             task = progress.add_task("calibrating", total=total, fps=0.0)
             t_start = time.perf_counter()
@@ -392,7 +429,8 @@ def calibrate(
         raise _fail(f"{exc}; every frame done is in {csv_path} (--resume goes on)") from None
     if not quiet:
         summary = ", ".join(f"{k}: {v}" for k, v in sorted(counts.items()))
-        console.print(f"{sum(counts.values())} frames -> {csv_path} ({summary})"
+        console.print(f"{sum(counts.values())} frames -> {csv_path}"
+                      + (f" ({summary})" if summary else "")
                       + (f"; recording in {rrd}" if rrd is not None else ""))
     if failed_chunks:
         err_console.print(f"[red]{failed_chunks} chunk(s) failed: --resume calibrates their "
@@ -410,6 +448,9 @@ def courts(
                                                dir_okay=False)] = None,
 ) -> None:
     """List the court models, or print one court's keypoints and reference points."""
+    if image is not None and name is None:
+        raise _fail("--image needs a court NAME")
+    _check_output(image, "--image", tuple(sorted(IMAGE_SUFFIXES)))
     try:
         if name is None:
             table = Table(title="courts (fivepoint courts NAME for the points)")
@@ -420,8 +461,6 @@ def courts(
                 table.add_row(c.name, c.description, str(len(c.ground_keypoints)),
                               str(len(c.off_plane_points)))
             console.print(table)
-            if image is not None:
-                raise ValueError("--image needs a court NAME")
             return
         court = load_court(name)
         console.print(court_table(court))
@@ -481,7 +520,7 @@ def simulate(
 
     if experiment not in ("fig17", "fig18"):
         raise _fail(f"unknown experiment {experiment!r}: use fig17 or fig18")
-    _check_output(plot, "--plot")
+    _check_output(plot, "--plot", PLOT_SUFFIXES)
     studies = [("all points", None)] if experiment == "fig17" else \
         [(f"noise on {n} only", (i,)) for i, n in enumerate("ABCDE")]
     all_rows = []
@@ -511,16 +550,19 @@ def simulate(
                             "[green]yes[/]" if ok else "[red]no[/]")
             console.print(cmp)
     if plot is not None:
+        written = []
         try:
             if len(all_rows) == 1:
                 sim.plot_curves(all_rows[0][1], str(plot))
+                written.append(plot)
             else:
                 for label, rows in all_rows:
                     stem = plot.with_name(f"{plot.stem}_{label.split()[2]}{plot.suffix}")
                     sim.plot_curves(rows, str(stem), title=f"Chen 2016, Fig. 18: {label}")
+                    written.append(stem)
         except (RuntimeError, OSError) as exc:
             raise _fail(str(exc)) from None
-        console.print(f"plot written to {plot}")
+        console.print(f"plot written to {', '.join(str(w) for w in written)}")
 
 
 def main() -> None:  # pragma: no cover

@@ -11,6 +11,8 @@ import cv2
 import numpy as np
 
 IMAGE_SUFFIXES = {".jpg", ".jpeg", ".png", ".bmp", ".tif", ".tiff", ".webp"}
+#: the ``status`` of an input that gave no frame (``--resume`` tries it again)
+INPUT_ERRORS = ("missing", "unreadable", "no_images")
 VIDEO_SUFFIXES = {".mp4", ".mov", ".avi", ".mkv", ".m4v", ".mpg", ".mpeg", ".webm", ".ts"}
 
 
@@ -25,32 +27,47 @@ class Frame:
     error: str = ""
 
 
+def _folder_media(folder: Path) -> list[str]:
+    """The images and videos in ``folder`` (sorted; not in its sub-folders), or [] where it
+    holds none or cannot be listed."""
+    try:
+        return [str(f) for f in sorted(folder.iterdir())
+                if f.suffix.lower() in IMAGE_SUFFIXES | VIDEO_SUFFIXES and f.is_file()]
+    except OSError:
+        return []
+
+
 def expand_inputs(inputs: list[str]) -> list[str]:
-    """Folders become their images and videos (sorted), globs their matches; other names stay
-    as they are, and so do a folder or glob with nothing in it (each is reported when read:
-    a user's input never vanishes from the output)."""
+    """Folders become their images and videos (sorted), globs their matches (a matched folder
+    its images and videos); other names stay as they are, and so does a folder without images
+    or videos, or a glob that matches nothing: each is reported when read (a user's input
+    never vanishes from the output)."""
     out: list[str] = []
     for item in inputs:
         p = Path(item)
-        found = [item]
-        if p.is_dir():
-            found = [str(f) for f in sorted(p.iterdir())
-                     if f.suffix.lower() in IMAGE_SUFFIXES | VIDEO_SUFFIXES] or found
-        elif any(ch in item for ch in "*?[") and not p.exists():
-            found = sorted(glob.glob(item)) or found
-        out.extend(found)
+        names = [item]
+        if not p.exists() and any(ch in item for ch in "*?["):
+            names = sorted(glob.glob(item)) or names
+        for name in names:
+            out.extend((Path(name).is_dir() and _folder_media(Path(name))) or [name])
     return out
 
 
 def read_frames(path: str, start: int = 0) -> Iterator[Frame]:
     """The frames of an image or video file, from frame ``start``; a file that is missing or
     unreadable yields one Frame with ``error`` set (a truncated video ends early); so does a
-    folder (``no_images``: :func:`expand_inputs` leaves only one without images or videos)."""
+    folder (:func:`expand_inputs` leaves only one without images or videos: ``no_images``, or
+    ``unreadable`` where it cannot be listed)."""
     p = Path(path)
     if not p.exists():
         yield Frame(path, 0, None, None, "missing")
         return
     if p.is_dir():
+        try:
+            next(p.iterdir(), None)
+        except OSError:
+            yield Frame(path, 0, None, None, "unreadable")
+            return
         yield Frame(path, 0, None, None, "no_images")
         return
     if p.suffix.lower() not in VIDEO_SUFFIXES:

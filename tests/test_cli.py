@@ -216,18 +216,73 @@ def test_calibrate_bad_principal_point(tmp_path: Path, value: str) -> None:
     assert "--principal-point must be two numbers" in result.output
 
 
-def test_a_write_failing_mid_run_keeps_the_rows_done(tmp_path: Path,
-                                                     monkeypatch: pytest.MonkeyPatch) -> None:
-    import fivepoint_sports.batch as batch
-
-    def disk_full(*args: object, **kwargs: object) -> None:
-        raise OSError(28, "No space left on device")
-
-    monkeypatch.setattr(batch, "debug_picture", disk_full)
+def test_a_write_failing_mid_run_keeps_the_rows_done(tmp_path: Path) -> None:
+    debug = tmp_path / "d"
+    (debug / "soccer_frame.jpg").mkdir(parents=True)  # where the picture goes: cannot write it
     out = tmp_path / "c.csv"
     result = runner.invoke(app, ["calibrate", str(SAMPLE_FRAME), str(SAMPLE_FRAME), "--court",
-                                 "soccer", "--csv", str(out), "--debug-dir", str(tmp_path / "d")])
+                                 "soccer", "--csv", str(out), "--debug-dir", str(debug)])
     assert result.exit_code == 1 and "Traceback" not in result.output
-    assert "No space left on device" in result.output and "--resume goes on" in result.output
+    assert "cannot write the debug picture" in result.output
+    assert "--resume goes on" in result.output
     rows = read_camera_csv(out)
     assert len(rows) == 1 and rows[0]["status"] == "ok"  # the row is written before the picture
+
+
+def test_resume_tries_an_input_again_that_was_missing(tmp_path: Path) -> None:
+    later = tmp_path / "later.jpg"
+    out = tmp_path / "c.csv"
+    args = ["calibrate", str(SAMPLE_FRAME), str(later), "--court", "soccer", "--csv", str(out)]
+    assert runner.invoke(app, args).exit_code == 1  # later.jpg: missing
+    later.write_bytes(SAMPLE_FRAME.read_bytes())
+    result = runner.invoke(app, [*args, "--resume"])
+    assert result.exit_code == 0, result.output
+    rows = [(Path(r["source"]).name, r["status"]) for r in read_camera_csv(out)]
+    # the frame done stays done; the missing one is calibrated, its new row after the old
+    assert rows == [("soccer_frame.jpg", "ok"), ("later.jpg", "missing"), ("later.jpg", "ok")]
+
+
+def test_a_glob_that_matches_a_folder_opens_it(tmp_path: Path) -> None:
+    (tmp_path / "shots1").mkdir()
+    (tmp_path / "shots1" / "a.jpg").write_bytes(SAMPLE_FRAME.read_bytes())
+    (tmp_path / "shots2").mkdir()
+    out = tmp_path / "c.csv"
+    result = runner.invoke(app, ["calibrate", str(tmp_path / "shots*"), "--court", "soccer",
+                                 "--csv", str(out)])
+    assert result.exit_code == 1  # shots2 holds no image
+    rows = {Path(r["source"]).name: r["status"] for r in read_camera_csv(out)}
+    assert rows == {"a.jpg": "ok", "shots2": "no_images"}
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["calibrate", "{input}", "--court", "soccer", "--csv", "{input}"],
+         "--csv: '{input}' is one of the inputs"),
+        (["calibrate", "{input}", "--court", "soccer", "--csv", "{tmp}/c.csv", "--rrd",
+          "{input}"], "--rrd: '{input}' is one of the inputs"),
+        (["calibrate", "{input}", "--court", "soccer", "--csv", "{tmp}/c.csv", "--rrd",
+          "{tmp}/c.csv"], "--rrd and --csv are the same file"),
+        (["calibrate", "{input}", "--court", "soccer", "--csv", "{input}/c.csv"],
+         "--csv: '{input}' is not a folder"),
+        (["courts", "soccer", "--image", "{tmp}/court.txt"], "--image: '{tmp}/court.txt' must end"),
+        (["courts", "--image", "{tmp}/court.png"], "--image needs a court NAME"),
+        (["simulate", "--trials", "100000", "--plot", "{tmp}/fig.txt"], "--plot: "),
+    ],
+)
+def test_outputs_that_cannot_be_written_fail_first(tmp_path: Path, args: list[str],
+                                                   message: str) -> None:
+    frame = tmp_path / "frame.jpg"
+    frame.write_bytes(SAMPLE_FRAME.read_bytes())
+    fill = {"input": frame, "tmp": tmp_path}
+    result = runner.invoke(app, [a.format(**fill) for a in args])
+    assert result.exit_code == 1 and "Traceback" not in result.output
+    assert message.format(**fill) in result.output.replace("\n", "")
+    assert frame.read_bytes() == SAMPLE_FRAME.read_bytes()  # the input is untouched
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["frame.jpg"]  # nothing written
+
+
+def test_names_are_printed_as_they_are(tmp_path: Path) -> None:
+    result = runner.invoke(app, ["calibrate", str(tmp_path / "clip:fire:.jpg"), "--court",
+                                 "soccer", "--csv", str(tmp_path / "c.csv")])
+    assert result.exit_code == 1 and "clip:fire:.jpg: missing" in result.output
