@@ -286,3 +286,16 @@ def test_names_are_printed_as_they_are(tmp_path: Path) -> None:
     result = runner.invoke(app, ["calibrate", str(tmp_path / "clip:fire:.jpg"), "--court",
                                  "soccer", "--csv", str(tmp_path / "c.csv")])
     assert result.exit_code == 1 and "clip:fire:.jpg: missing" in result.output
+
+
+@pytest.mark.skipif(not Path("/proc/self").exists(), reason="needs Linux's /proc")
+@pytest.mark.parametrize(("option", "message"), [("--csv", "--csv: cannot write '/proc/c.csv'"),
+                                                 ("--rrd", "--rrd: ")])
+def test_an_output_the_system_refuses_fails_cleanly(tmp_path: Path, option: str,
+                                                    message: str) -> None:
+    # /proc exists, but no file can be made in it, whoever runs the tests
+    args = {"--csv": ["--csv", "/proc/c.csv"],
+            "--rrd": ["--csv", str(tmp_path / "c.csv"), "--rrd", "/proc/c.rrd"]}[option]
+    result = runner.invoke(app, ["calibrate", str(SAMPLE_FRAME), "--court", "soccer", *args])
+    assert result.exit_code == 1 and "Traceback" not in result.output
+    assert message in result.output
