@@ -9,9 +9,10 @@ estimates ``k``. ``k > 0`` is pincushion (lines bow towards the centre), ``k < 0
 1. **Measured bow**: on each frame, our own camera (``calibrate_image``) says which detected
    lines (``painted_lines``, at least :data:`MIN_LENGTH_PX` long, at least :data:`MIN_OFFSET_PX`
    from the centre) are court lines (their pixels within 0.7 m of a straight model line on the
-   ground); per frame, ``k`` is the length-weighted mean of its lines'. Reported: frames with
-   such lines, lines, the median ``k``, the share of frames with ``k > 0``, and the shift that
-   ``k`` gives a corner of a 1280 x 720 frame relative to its centre (``k r^3``, r = 734 px).
+   ground); per frame, ``k`` is the length-weighted mean of its lines', scaled to a frame 1280
+   px wide (``k (w / 1280)^2``: VNL's frames are 1138 px wide). Reported: frames with such
+   lines, lines, the median ``k``, the share of frames with ``k > 0``, and the shift that ``k``
+   gives a corner of a 1280 x 720 frame relative to its centre (``k r^3``, r = 734 px).
    Datasets: WC14 and VNL (``../shared/data``, when present) and the project's soccer renders
    (pinhole by construction: what the measurement reads on straight lines).
 2. **The measurement checked, and what a bow costs**: the soccer renders warped with a
@@ -37,6 +38,7 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
 import argparse  # noqa: E402
 import csv  # noqa: E402
 import json  # noqa: E402
+import re  # noqa: E402
 import tempfile  # noqa: E402
 from collections.abc import Iterator  # noqa: E402
 from pathlib import Path  # noqa: E402
@@ -85,10 +87,14 @@ def line_bows(image: np.ndarray, court: Court, model: ModelLines) -> list[tuple[
     return out
 
 
+def _natural_key(name: str) -> list:
+    return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", name)]
+
+
 def data_frames(name: str, limit: int | None) -> Iterator[np.ndarray]:
     root = DATA / name
     ann = json.loads((root / "annotations.json").read_text())
-    for frame in sorted(ann["frames"])[:limit]:
+    for frame in sorted(ann["frames"], key=_natural_key)[:limit]:  # as real_data.py does
         image = cv2.imread(str(root / "images" / frame), cv2.IMREAD_COLOR)
         if image is not None:
             yield image
@@ -98,7 +104,8 @@ def rendered(tmp: Path, frames: int) -> list[tuple[np.ndarray, object]]:
     """The soccer renders of seed 2016 and their true cameras."""
     clip = tmp / "soccer.mp4"
     render_clip("soccer", clip, frames=frames, seed=2016)
-    truths = [camera_from_row(r) for r in csv.DictReader(open(tmp / "soccer_truth.csv"))]
+    with open(tmp / "soccer_truth.csv", newline="") as fh:
+        truths = [camera_from_row(r) for r in csv.DictReader(fh)]
     cap = cv2.VideoCapture(str(clip))
     out = []
     for truth in truths:
@@ -129,7 +136,7 @@ def bow_row(name: str, frames: Iterator[np.ndarray], court: Court, model: ModelL
         bows = line_bows(image, court, model)
         if bows:
             k, length = np.array(bows).T
-            ks.append(float(np.sum(k * length) / length.sum()))
+            ks.append(float(np.sum(k * length) / length.sum()) * (image.shape[1] / 1280) ** 2)
             n_lines += len(bows)
     if not ks:
         return f"{name:<22} no frame with a long court line off the centre", float("nan")
@@ -146,7 +153,8 @@ def main(argv: list[str] | None = None) -> int:
     cv2.setNumThreads(1)
     soccer = load_court("soccer")
     models = {"soccer": model_lines(soccer)}
-    print("1. measured bow of long straight court lines (k in px^-2; k > 0: pincushion)")
+    print("1. measured bow of long straight court lines (k in px^-2 of a 1280-wide frame; "
+          "k > 0: pincushion)")
     print(f"{'dataset':<22} {'frames':>6} {'lines':>6} {'median k':>12} {'k > 0':>11} "
           f"{'corner px':>11}")
     measured = []
