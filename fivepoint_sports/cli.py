@@ -107,7 +107,14 @@ def _court_arg(name_or_path: str, params: Any = None, source: str = "") -> Court
     """A court by name or YAML path; CourtFileError (a ValueError) says what is wrong."""
     if params is not None and not isinstance(params, dict):
         raise ValueError(f"{source}: `court_parameters` must be a mapping, got {params!r}")
-    return load_court(name_or_path, **(params or {}))
+    try:
+        return load_court(name_or_path, **(params or {}))
+    except CourtFileError as exc:
+        if not params:
+            raise
+        # the values are the user's, in their file: say so first
+        raise ValueError(f"{source}: `court_parameters` do not fit {name_or_path!r}: "
+                         f"{exc}") from None
 
 
 def _named_points(points: dict, court: Court, path: Path) -> tuple[list, list, list[str]]:
@@ -139,6 +146,8 @@ def load_points_file(path: Path, court_override: str | None = None,
         doc = yaml.safe_load(path.read_text())
     except yaml.YAMLError as exc:
         raise ValueError(f"{path}: not valid YAML ({exc})") from None
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a text file (not UTF-8)") from None
     if not isinstance(doc, dict):
         raise ValueError(f"{path}: expected a mapping with `points` and `image_size` or "
                          "`principal_point`")
@@ -499,8 +508,14 @@ def render(
             result = render_clip(sport, out, frames=frames, seed=seed, size=_size(size),
                                  surface=surface)
     except (CourtFileError, ValueError, OSError) as exc:
-        raise _fail(str(exc)) from None
-    console.print(f"{result.frames} frames ({result.shots} shots) -> {result.video}, truth in "
+        message = str(exc)  # in the options' names, not render_clip's arguments'
+        for argument, option in (("out_path", "--out"), ("frames", "--frames"),
+                                 ("size", "--size"), ("seed", "--seed"),
+                                 ("surface", "--surface")):
+            message = message.replace(f"`{argument}`", option)
+        raise _fail(message) from None
+    shots = f"{result.shots} shot" + ("s" if result.shots != 1 else "")
+    console.print(f"{result.frames} frames ({shots}) -> {result.video}, truth in "
                   f"{result.truth_csv.name} and {result.truth_json.name} "
                   f"({result.render_fps:.1f} frames/s)")
 

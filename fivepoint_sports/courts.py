@@ -375,7 +375,8 @@ def _court_path(name_or_path: str | Path) -> Path:
     if isinstance(name_or_path, Path) or looks_like_path:
         path = Path(name_or_path)
         if not path.is_file():
-            raise CourtFileError(text, "no such court file")
+            raise CourtFileError(text, "a folder, not a court file" if path.is_dir() else
+                                 "no such court file")
         return path
     known = list_courts()
     if text in known:

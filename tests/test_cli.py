@@ -299,3 +299,24 @@ def test_an_output_the_system_refuses_fails_cleanly(tmp_path: Path, option: str,
     result = runner.invoke(app, ["calibrate", str(SAMPLE_FRAME), "--court", "soccer", *args])
     assert result.exit_code == 1 and "Traceback" not in result.output
     assert message in result.output
+
+
+def test_messages_name_the_user_s_file_and_options(tmp_path: Path) -> None:
+    binary = tmp_path / "points.yaml"
+    binary.write_bytes(b"\x87\xff\x00" * 50)
+    params = tmp_path / "params.yaml"
+    params.write_text("court: soccer\nimage_size: [1280, 720]\n"
+                      "court_parameters: {length: wide}\npoints: {centre_spot: [1, 2]}\n")
+    folder = tmp_path / "futsal.yaml"
+    folder.mkdir()
+    for args, message in (
+            (["solve", str(binary)], "points.yaml: not a text file"),
+            (["solve", str(params)], "params.yaml: `court_parameters` do not fit 'soccer'"),
+            (["courts", str(folder)], "futsal.yaml: a folder, not a court file"),
+            (["render", "soccer", "--out", str(tmp_path / "r.mp4"), "--frames", "0"],
+             "--frames must be an integer >= 1"),
+            (["render", "soccer", "--out", str(tmp_path / "r.mp4"), "--size", "10x10"],
+             "--size width must be between 64 and 4096 px")):
+        result = runner.invoke(app, args)
+        assert result.exit_code == 1 and "Traceback" not in result.output, args
+        assert message in result.output.replace("\n", ""), (args, result.output)
