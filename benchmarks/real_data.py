@@ -10,7 +10,8 @@ What it measures (one table; every figure printed beside its target)
   cameras with ``fit_rms_px < 3``; the same split by frames with and without a goal in view.
   A goal is *in view* when its two post feet (through the GT homography) and its two post tops
   (2.44 m, through the derived camera) all project inside the image; goal lines at the
-  template's +-57.5 yd, posts at +-3.66 m.
+  template's +-57.5 yd, posts at +-3.66 m. A row checks the derived cameras in 3-D: how far
+  they put the post tops that our five-point frames measured (RMS px, beside our cameras').
 * **VNL volleyball** (``../shared/data/volleyball_vnl``, 206 frames, 1138 x 640 grey-scale):
   completeness, and the pixel error of the four annotated points (the attack lines crossing the
   sidelines): our camera (or, without one, our homography) projects the dataset's
@@ -764,6 +765,33 @@ def wc14_ceiling_row(name: str, truths: list[Truth]) -> Row:
                f"{_pct(p.mean)} / {_pct(w.mean)} (n={p.n})")
 
 
+def wc14_posts_row(name: str, outs: list[FrameOutcome], truths: list[Truth],
+                   court: Court) -> Row:
+    """How far the derived cameras (``fit_rms_px < 3``) put the post tops we measured (the
+    five-point frames' reference points), RMS px, beside our own cameras' (which are fitted to
+    them, with the lines): a check of the derived cameras' third dimension (height, focal
+    length), which the homographies they come from fix only through the pinhole model."""
+    half = WC14_TEMPLATE_M[0] / 2
+    by_frame = {t.frame: t for t in truths}
+    theirs, ours, frames = [], [], 0
+    for o in outs:
+        truth = by_frame.get(o.frame)
+        refs = getattr(o.result, "reference_points", None) or {}
+        if not (o.ok and refs and truth is not None and truth.camera_checked):
+            continue
+        frames += 1
+        for point, uv in refs.items():
+            X = np.asarray(court.keypoints[point], float)
+            template = [math.copysign(half, X[0]), X[1], X[2]]  # the same post on the template
+            theirs.append(np.linalg.norm(truth.camera.project([template])[0] - uv))
+            ours.append(np.linalg.norm(o.camera.project([X])[0] - uv))
+    if not theirs:
+        return Row(name, "post tops measured: derived cameras' error", "-")
+    theirs_rms, ours_rms = (float(np.sqrt(np.mean(np.square(e)))) for e in (theirs, ours))
+    return Row(name, "post tops we measured: derived cameras' / ours' (fitted) RMS (px)",
+               f"{theirs_rms:.1f} / {ours_rms:.1f} (n={len(theirs)} in {frames} frames)")
+
+
 def wc14_stability_row(name: str, base: list[FrameOutcome],
                        perturbed: dict[str, list[FrameOutcome]]) -> Row:
     """IoU_part mean (failures 0) of the frames changed as :data:`PERTURBATIONS` says, and how
@@ -920,6 +948,8 @@ def main(argv: list[str] | None = None) -> int:
                 rows += wc14_rows(f"WC14 ({len(outs)} frames)", outs, True)
                 rows.append(wc14_ceiling_row(f"WC14 ({len(outs)} frames)",
                                              list(wc14_truths(args.limit))))
+                rows.append(wc14_posts_row(f"WC14 ({len(outs)} frames)", outs,
+                                           list(wc14_truths(args.limit)), load_court("soccer")))
                 if "wc14-stability" not in args.skip:
                     t0 = time.perf_counter()
                     # a self-test's oracle draws its noise afresh for each run, as in the first

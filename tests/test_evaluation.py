@@ -311,3 +311,30 @@ def test_benchmark_counts_a_raising_calibrator_as_failed():
     truth = bench.Truth("x", "0", SIZE, H=broadcast().homography)
     out = bench.calibrate(broken, np.zeros((720, 1280, 3), np.uint8), load_court("soccer"), truth)
     assert out.status == "error:RuntimeError" and not out.ok and "boom" in out.error
+
+
+def test_benchmark_posts_row_and_nan_iou_as_failure():
+    bench = _benchmark_module()
+    court = load_court("soccer")
+    cam = Camera.from_angles(90.0, 80.0, 0.0, [48.0, -40.0, 12.0], 2500.0, [640.0, 360.0])
+    name = "right_near_goal_post_top"
+    X = np.asarray(court.keypoints[name], float)
+    uv = cam.project([X])[0] + [3.0, 4.0]  # measured 5 px from our camera's projection
+
+    class Result:
+        reference_points = {name: tuple(uv)}
+
+    out = bench.FrameOutcome("wc14", "f", "ok", 1.0, result=Result(), camera=cam,
+                             iou_part=0.9, iou_whole=float("nan"))
+    truth = bench.Truth("wc14", "f", SIZE, camera=cam, camera_checked=True)
+    row = bench.wc14_posts_row("WC14", [out], [truth], court)
+    template = [bench.WC14_TEMPLATE_M[0] / 2, X[1], X[2]]  # the derived camera's own goal
+    theirs = np.linalg.norm(cam.project([template])[0] - uv)
+    assert 5.0 < theirs < 20.0  # the template's goal line is 8 cm further out
+    assert row.value == f"{theirs:.1f} / 5.0 (n=1 in 1 frames)"
+    truth.camera_checked = False  # unchecked derived cameras are no reference
+    assert bench.wc14_posts_row("WC14", [out], [truth], court).value == "-"
+    # an ok frame whose IoU_whole is NaN counts 0 with the failures, not skipped
+    rows = {r.metric: r.value for r in bench.wc14_rows("WC14", [out], False)}
+    assert rows["IoU_whole mean / median (%), failures as 0"].startswith("0.0 / 0.0 (n=1)")
+    assert rows["IoU_whole mean / median (%), calibrated frames"] == "-"
