@@ -41,15 +41,21 @@ def expand_inputs(inputs: list[str]) -> list[str]:
     """Folders become their images and videos (sorted), globs their matches (a matched folder
     its images and videos); other names stay as they are, and so does a folder without images
     or videos, or a glob that matches nothing: each is reported when read (a user's input
-    never vanishes from the output)."""
+    never vanishes from the output). A file named twice (``*.jpg a*.jpg``) is read once, where
+    it first comes."""
     out: list[str] = []
+    seen: set[Path] = set()
     for item in inputs:
         p = Path(item)
         names = [item]
         if not p.exists() and any(ch in item for ch in "*?["):
             names = sorted(glob.glob(item)) or names
         for name in names:
-            out.extend((Path(name).is_dir() and _folder_media(Path(name))) or [name])
+            for path in (Path(name).is_dir() and _folder_media(Path(name))) or [name]:
+                key = Path(path).resolve()
+                if key not in seen:
+                    seen.add(key)
+                    out.append(path)
     return out
 
 

@@ -320,3 +320,13 @@ def test_messages_name_the_user_s_file_and_options(tmp_path: Path) -> None:
         result = runner.invoke(app, args)
         assert result.exit_code == 1 and "Traceback" not in result.output, args
         assert message in result.output.replace("\n", ""), (args, result.output)
+
+
+def test_a_file_named_twice_is_calibrated_once(tmp_path: Path) -> None:
+    frame = tmp_path / "a.jpg"
+    frame.write_bytes(SAMPLE_FRAME.read_bytes())
+    out = tmp_path / "c.csv"
+    result = runner.invoke(app, ["calibrate", str(tmp_path / "*.jpg"), str(frame),
+                                 str(tmp_path), "--court", "soccer", "--csv", str(out)])
+    assert result.exit_code == 0, result.output
+    assert [Path(r["source"]).name for r in read_camera_csv(out)] == ["a.jpg"]
