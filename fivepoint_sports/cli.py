@@ -322,7 +322,8 @@ def calibrate(
         raise _fail(str(exc)) from None
     _check_output(csv_path, "--csv")
     _check_output(rrd, "--rrd")
-    _check_not_an_input([("--csv", csv_path), ("--rrd", rrd)], expand_inputs(inputs))
+    inputs = expand_inputs(inputs)  # folders listed once (plan_chunks keeps files as they are)
+    _check_not_an_input([("--csv", csv_path), ("--rrd", rrd)], inputs)
     done: frozenset[tuple[str, int]] = frozenset()
     if resume and csv_path.exists():
         try:
