@@ -38,22 +38,21 @@ for _var in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
 import argparse  # noqa: E402
 import csv  # noqa: E402
 import json  # noqa: E402
-import re  # noqa: E402
 import tempfile  # noqa: E402
 from collections.abc import Iterator  # noqa: E402
 from pathlib import Path  # noqa: E402
 
 import cv2  # noqa: E402
 import numpy as np  # noqa: E402
+from real_data import DATA, _natural_key  # noqa: E402  (this folder; the same data and order)
 
 from fivepoint_sports.courts import Court, load_court  # noqa: E402
-from fivepoint_sports.detection import detect_lines, line_evidence, painted_lines  # noqa: E402
+from fivepoint_sports.detection import painted_lines  # noqa: E402
 from fivepoint_sports.export import camera_from_row  # noqa: E402
 from fivepoint_sports.pipeline import calibrate_image  # noqa: E402
 from fivepoint_sports.registration import ModelLines, model_lines  # noqa: E402
 from fivepoint_sports.render import render_clip  # noqa: E402
 
-DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
 MIN_LENGTH_PX = 300.0
 MIN_OFFSET_PX = 120.0
 ON_LINE_M = 0.7
@@ -62,13 +61,13 @@ CORNER_PX = float(np.hypot(640, 360))
 
 def line_bows(image: np.ndarray, court: Court, model: ModelLines) -> list[tuple[float, float]]:
     """(k, length) of each long straight court line in ``image``, judged by our own camera."""
-    result = calibrate_image(image, court, model=model, find_reference=False)
+    result = calibrate_image(image, court, model=model, find_reference=False, keep_debug=True)
     if not result.ok:
         return []
     c = result.camera.principal_point
     Hinv = np.linalg.inv(result.camera.homography)
     out = []
-    for line in painted_lines(detect_lines(line_evidence(image, court)), image):
+    for line in painted_lines(result.debug["lines"], image):  # the lines the camera came from
         p = np.asarray(line.pixels, float)
         if line.length < MIN_LENGTH_PX or len(p) < 40:
             continue
@@ -85,10 +84,6 @@ def line_bows(image: np.ndarray, court: Court, model: ModelLines) -> list[tuple[
         curvature = np.polyfit((p - m) @ along, (p - m) @ normal, 2)[0]
         out.append((float(curvature / offset), float(line.length)))
     return out
-
-
-def _natural_key(name: str) -> list:
-    return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", name)]
 
 
 def data_frames(name: str, limit: int | None) -> Iterator[np.ndarray]:
