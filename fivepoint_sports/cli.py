@@ -371,6 +371,10 @@ def calibrate(
             except (OSError, ValueError) as exc:  # ValueError: changed since --resume read it
                 raise _fail(f"--csv: cannot write {str(csv_path)!r} "
                             f"({getattr(exc, 'strerror', None) or exc})") from None
+            lost = [c for c in extra if c not in out.columns]
+            if lost:  # an older version's file: its rows go on with its own columns
+                err_console.print(f"[yellow]{escape(str(csv_path))} has no column "
+                                  f"{', '.join(lost)}: the new rows leave them out[/]")
             if rrd is not None:
                 from .recording import Recording
 

@@ -330,3 +330,15 @@ def test_a_file_named_twice_is_calibrated_once(tmp_path: Path) -> None:
                                  str(tmp_path), "--court", "soccer", "--csv", str(out)])
     assert result.exit_code == 0, result.output
     assert [Path(r["source"]).name for r in read_camera_csv(out)] == ["a.jpg"]
+
+
+def test_resume_on_an_older_csv_says_which_columns_the_new_rows_lack(tmp_path: Path) -> None:
+    from fivepoint_sports.export import CSV_COLUMNS
+
+    out = tmp_path / "c.csv"
+    out.write_text(",".join([*CSV_COLUMNS, "method"]) + "\n")  # an older version's header
+    result = runner.invoke(app, ["calibrate", str(SAMPLE_FRAME), "--court", "soccer", "--csv",
+                                 str(out), "--resume"])
+    assert result.exit_code == 0, result.output
+    assert "has no column matched_fraction, time_ms, std_focal_px" in result.output
+    assert read_camera_csv(out)[0]["method"] == "five_point"
