@@ -946,10 +946,10 @@ def main(argv: list[str] | None = None) -> int:
                 outs = run_wc14(calib, args.limit, csv_out)
                 timings["wc14"] = time.perf_counter() - t0
                 rows += wc14_rows(f"WC14 ({len(outs)} frames)", outs, True)
-                rows.append(wc14_ceiling_row(f"WC14 ({len(outs)} frames)",
-                                             list(wc14_truths(args.limit))))
-                rows.append(wc14_posts_row(f"WC14 ({len(outs)} frames)", outs,
-                                           list(wc14_truths(args.limit)), load_court("soccer")))
+                truths = list(wc14_truths(args.limit))
+                rows.append(wc14_ceiling_row(f"WC14 ({len(outs)} frames)", truths))
+                rows.append(wc14_posts_row(f"WC14 ({len(outs)} frames)", outs, truths,
+                                           load_court("soccer")))
                 if "wc14-stability" not in args.skip:
                     t0 = time.perf_counter()
                     # a self-test's oracle draws its noise afresh for each run, as in the first
