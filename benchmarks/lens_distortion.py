@@ -46,12 +46,13 @@ import cv2  # noqa: E402
 import numpy as np  # noqa: E402
 from real_data import DATA, _natural_key  # noqa: E402  (this folder; the same data and order)
 
-from fivepoint_sports.courts import Court, load_court  # noqa: E402
-from fivepoint_sports.detection import painted_lines  # noqa: E402
-from fivepoint_sports.export import camera_from_row  # noqa: E402
-from fivepoint_sports.pipeline import calibrate_image  # noqa: E402
-from fivepoint_sports.registration import ModelLines, model_lines  # noqa: E402
-from fivepoint_sports.render import render_clip  # noqa: E402
+from fivepoint_sports.courts.loader import load_court  # noqa: E402
+from fivepoint_sports.courts.model import Court  # noqa: E402
+from fivepoint_sports.detect.lines import painted_lines  # noqa: E402
+from fivepoint_sports.frames.cold import calibrate_image  # noqa: E402
+from fivepoint_sports.outputs.camera_csv import camera_from_row  # noqa: E402
+from fivepoint_sports.register.model import ModelLines, model_lines  # noqa: E402
+from fivepoint_sports.synth.clip import render_clip  # noqa: E402
 
 MIN_LENGTH_PX = 300.0
 MIN_OFFSET_PX = 120.0

@@ -4,9 +4,9 @@ and without the shot's fixed camera position, and the ``fivepoint calibrate`` co
 What it measures (one table; targets printed beside the figures)
 ----------------------------------------------------------------
 For every sport (soccer, tennis, volleyball, badminton, basketball) one broadcast-like clip is
-rendered (``fivepoint_sports.render.render_clip``, 1280 x 720, the sport's broadcast camera path
+rendered (``fivepoint_sports.synth.clip.render_clip``, 1280 x 720, the sport's broadcast camera path
 with its cuts, fixed seed) into a temporary folder; rendering is not timed. Each clip is then
-decoded (``fivepoint_sports.sources.read_frames``) and calibrated three ways, one after the
+decoded (``fivepoint_sports.batch.sources.read_frames``) and calibrated three ways, one after the
 other, on one thread:
 
 * ``cold``: ``calibrate_image`` on every frame (the court model's lines built once per clip, as
@@ -98,8 +98,8 @@ if str(REPO) not in sys.path:
     sys.path.insert(0, str(REPO))
 
 from fivepoint_sports.camera import Camera, angle_difference_deg  # noqa: E402
-from fivepoint_sports.courts import load_court  # noqa: E402
-from fivepoint_sports.export import camera_from_row, read_camera_csv  # noqa: E402
+from fivepoint_sports.courts.loader import load_court  # noqa: E402
+from fivepoint_sports.outputs.camera_csv import camera_from_row, read_camera_csv  # noqa: E402
 
 SPORTS = ("soccer", "tennis", "volleyball", "badminton", "basketball")
 SIZE = (1280, 720)
@@ -241,7 +241,7 @@ def score(run: Run) -> Scores:
 
 def render_one(sport: str, folder: str, frames: int, seed: int) -> tuple[str, str, float, int]:
     """Render one clip; returns (sport, error or "", seconds, shots)."""
-    from fivepoint_sports.render import render_clip
+    from fivepoint_sports.synth.clip import render_clip
 
     t0 = time.perf_counter()
     try:
@@ -306,10 +306,10 @@ def _safe_step(fn: Callable[[np.ndarray], Any], image: np.ndarray, index: int) -
 
 def run_mode(mode: str, sport: str, video: Path, truth: list[TruthFrame], limit: int | None,
              ) -> Run:
-    from fivepoint_sports.pipeline import calibrate_image
-    from fivepoint_sports.registration import model_lines
-    from fivepoint_sports.sources import read_frames
-    from fivepoint_sports.tracking import Tracker
+    from fivepoint_sports.batch.sources import read_frames
+    from fivepoint_sports.frames.cold import calibrate_image
+    from fivepoint_sports.frames.tracking import Tracker
+    from fivepoint_sports.register.model import model_lines
 
     court = load_court(sport)
     truth = truth[:limit] if limit else truth

@@ -17,7 +17,7 @@ What it measures (one table; every figure printed beside its target)
   sidelines): our camera (or, without one, our homography) projects the dataset's
   ``court_points_m`` at Z = 0; median, 90th percentile and mean over all annotated points
   (visibility 1 and 2).
-* **Renders** (``fivepoint_sports.render.render_clip``, one short clip per sport with a fixed
+* **Renders** (``fivepoint_sports.synth.clip.render_clip``, one short clip per sport with a fixed
   seed, or one per seed of ``--render-seeds`` pooled, 1280 x 720, in a temporary folder):
   completeness, keypoint error (the named keypoints we report against the visible truth points,
   median px), reprojection error (our camera projecting every visible truth point, median px),
@@ -93,11 +93,13 @@ cv2.setNumThreads(1)
 
 import numpy as np  # noqa: E402
 
-from fivepoint_sports.calibration import camera_from_homography  # noqa: E402
 from fivepoint_sports.camera import Camera, angle_difference_deg  # noqa: E402
-from fivepoint_sports.courts import Court, load_court  # noqa: E402
+from fivepoint_sports.courts.loader import load_court  # noqa: E402
+from fivepoint_sports.courts.model import Court  # noqa: E402
 from fivepoint_sports.errors import DegenerateConfigurationError  # noqa: E402
-from fivepoint_sports.evaluation import (  # noqa: E402
+from fivepoint_sports.frames.working_size import to_working_size  # noqa: E402
+from fivepoint_sports.geometry import homography_dlt  # noqa: E402
+from fivepoint_sports.lab.evaluation import (  # noqa: E402
     WC14_TEMPLATE_M,
     back_project_pixels,
     camera_errors,
@@ -109,10 +111,9 @@ from fivepoint_sports.evaluation import (  # noqa: E402
     shift_homography,
     summarise,
 )
-from fivepoint_sports.export import camera_from_row, read_camera_csv  # noqa: E402
-from fivepoint_sports.geometry import homography_dlt  # noqa: E402
-from fivepoint_sports.pipeline import to_working_size  # noqa: E402
-from fivepoint_sports.refinement import STD_NAMES  # noqa: E402
+from fivepoint_sports.outputs.camera_csv import camera_from_row, read_camera_csv  # noqa: E402
+from fivepoint_sports.solve.covariance import STD_NAMES  # noqa: E402
+from fivepoint_sports.solve.from_points import camera_from_homography  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 DATA = REPO / ".." / "shared" / "data"
@@ -166,7 +167,7 @@ class Truth:
 
 @dataclass
 class OracleResult:
-    """The stand-in calibrator's answer, shaped like ``pipeline.FrameResult``."""
+    """The stand-in calibrator's answer, shaped like ``frames.result.FrameResult``."""
 
     status: str
     camera: Camera | None
@@ -186,14 +187,14 @@ def pipeline_calibrator() -> tuple[Calibrator | None, str]:
     """``calibrate_image`` with the default principal point (the image centre), or None and why
     not.  The truth is never passed to it."""
     try:
-        from fivepoint_sports.pipeline import calibrate_image
+        from fivepoint_sports.frames.cold import calibrate_image
     except ImportError as exc:
-        return None, f"fivepoint_sports.pipeline is not importable ({exc})"
+        return None, f"fivepoint_sports.frames.cold is not importable ({exc})"
 
     def run(image: np.ndarray, court: Court, truth: Truth) -> Any:
         return calibrate_image(image, court)
 
-    return run, "fivepoint_sports.pipeline.calibrate_image"
+    return run, "fivepoint_sports.frames.cold.calibrate_image"
 
 
 class Oracle:
@@ -553,7 +554,7 @@ def run_renders(calib: Calibrator, n_frames: int, limit: int | None, tmp: Path,
                 ) -> tuple[dict[str, list[FrameOutcome]], dict[str, str]]:
     """Render one clip per sport and seed and calibrate every frame.  Returns outcomes per
     sport (all seeds pooled) and a note per sport that could not be done."""
-    from fivepoint_sports.render import render_clip
+    from fivepoint_sports.synth.clip import render_clip
 
     outs: dict[str, list[FrameOutcome]] = {}
     notes: dict[str, str] = {}
@@ -989,11 +990,11 @@ def main(argv: list[str] | None = None) -> int:
                 notes.append("volleyball_vnl/annotations.json not found: VNL skipped")
         if "renders" not in args.skip:
             try:
-                import fivepoint_sports.render  # noqa: F401
+                import fivepoint_sports.synth.clip  # noqa: F401
                 have_render = True
             except ImportError as exc:
                 have_render = False
-                notes.append(f"renders skipped: fivepoint_sports.render is not importable "
+                notes.append(f"renders skipped: fivepoint_sports.synth is not importable "
                              f"({exc})")
             if have_render:
                 n_frames = 10 if args.quick else 20
@@ -1025,7 +1026,7 @@ def main(argv: list[str] | None = None) -> int:
         print(f"- {n}")
     print("- IoU on the WC14 template (115 x 74 yd); IoU_part: the pitch area in view, GT vs "
           "prediction; IoU_whole: the pitch warped by H_gt^-1 H_pred vs the pitch, on a grid "
-          "with a one-pitch margin (fivepoint_sports/evaluation.py); targets are checked on "
+          "with a one-pitch margin (fivepoint_sports/lab/evaluation.py); targets are checked on "
           "the mean with failures as 0; the ceiling row scores each GT homography's closest "
           "pinhole camera (principal point at the centre, square pixels, fitted to it over the "
           "frame) against the GT itself: the annotations are not exactly cameras, so no camera "

@@ -60,11 +60,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from fivepoint_sports.camera import Camera
+from fivepoint_sports.camera import Camera, rodrigues
 from fivepoint_sports.errors import DegenerateConfigurationError
-from fivepoint_sports.refinement import refine, rodrigues
-from fivepoint_sports.simulation import paper_camera, paper_points
-from fivepoint_sports.solver import solve_five_point, solve_five_point_batch
+from fivepoint_sports.lab.paper_simulation import paper_camera, paper_points
+from fivepoint_sports.solve.five_point import solve_five_point, solve_five_point_batch
+from fivepoint_sports.solve.refine import refine
 
 try:
     import poselib
@@ -101,7 +101,7 @@ class Scene:
 
 
 def paper_scene() -> Scene:
-    from fivepoint_sports.simulation import IMAGE_SIZE as PAPER_IMAGE_SIZE
+    from fivepoint_sports.lab.paper_simulation import IMAGE_SIZE as PAPER_IMAGE_SIZE
 
     return Scene(paper_camera(), paper_points()[0], PAPER_IMAGE_SIZE)
 

@@ -1,11 +1,12 @@
 """fivepoint-sports: broadcast camera calibration from court points (Chen 2016)."""
 
-from .calibration import CalibrationResult, calibrate_points
 from .camera import Camera, angles_from_rotation, rotation_from_angles
-from .courts import Court, CourtFileError, list_courts, load_court
-from .errors import DegenerateConfigurationError
-from .refinement import refine
-from .solver import CameraBatch, solve_five_point, solve_five_point_batch
+from .courts.loader import list_courts, load_court
+from .courts.model import Court
+from .errors import CourtFileError, DegenerateConfigurationError
+from .solve.five_point import CameraBatch, solve_five_point, solve_five_point_batch
+from .solve.from_points import CalibrationResult, calibrate_points
+from .solve.refine import refine
 
 __all__ = [
     "CalibrationResult",

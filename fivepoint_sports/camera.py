@@ -95,6 +95,22 @@ def is_rotation(R: np.ndarray, atol: float = 1e-9) -> bool:
     return R.shape == (3, 3) and np.allclose(R @ R.T, np.eye(3), atol=atol) and np.linalg.det(R) > 0
 
 
+def rodrigues(delta: np.ndarray) -> np.ndarray:
+    """exp([delta]x), the rotation by |delta| rad about delta."""
+    kx, ky, kz = (float(v) for v in delta)
+    theta = math.sqrt(kx * kx + ky * ky + kz * kz)
+    if theta < 1e-12:
+        return np.array([[1.0, -kz, ky], [kz, 1.0, -kx], [-ky, kx, 1.0]])
+    kx, ky, kz = kx / theta, ky / theta, kz / theta
+    s, c = math.sin(theta), math.cos(theta)
+    v = 1.0 - c
+    return np.array([
+        [c + kx * kx * v, kx * ky * v - kz * s, kx * kz * v + ky * s],
+        [ky * kx * v + kz * s, c + ky * ky * v, ky * kz * v - kx * s],
+        [kz * kx * v - ky * s, kz * ky * v + kx * s, c + kz * kz * v],
+    ])
+
+
 @dataclass(frozen=True, eq=False)
 class Camera:
     """A calibrated broadcast camera.

@@ -8,14 +8,13 @@ import cv2
 import numpy as np
 
 from fivepoint_sports.camera import Camera
-from fivepoint_sports.courts import Court
-from fivepoint_sports.detection import (
-    court_families,
-    detect_ellipses,
-    detect_lines,
-    line_evidence,
-)
-from fivepoint_sports.registration import Registration, circle_chords, model_lines, register_court
+from fivepoint_sports.courts.model import Court
+from fivepoint_sports.detect.ellipses import detect_ellipses
+from fivepoint_sports.detect.lines import detect_lines
+from fivepoint_sports.detect.ridge import line_evidence
+from fivepoint_sports.detect.vanishing import court_families
+from fivepoint_sports.register.model import circle_chords, model_lines
+from fivepoint_sports.register.search import Registration, register_court
 
 
 def draw_frame(court: Court, camera: Camera, size: tuple[int, int] = (1280, 720),

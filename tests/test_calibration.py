@@ -9,13 +9,13 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from fivepoint_sports import Camera, DegenerateConfigurationError
-from fivepoint_sports.calibration import (
+from fivepoint_sports.geometry import homography_dlt
+from fivepoint_sports.solve.from_points import (
     best_ground_quadruple,
     calibrate_points,
     camera_from_dlt3d,
     camera_from_homography,
 )
-from fivepoint_sports.geometry import homography_dlt
 
 # a tennis-like main camera behind and above a baseline, asymmetric
 CAM = Camera.look_at([-27.0, 1.3, 9.5], [-3.0, 0.4, 0.0], 1850.0, [643.0, 355.0], roll_deg=1.7)

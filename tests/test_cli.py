@@ -12,8 +12,8 @@ import yaml
 from typer.testing import CliRunner
 
 from fivepoint_sports.cli import app
-from fivepoint_sports.export import read_camera_csv
-from fivepoint_sports.simulation import paper_camera, paper_points
+from fivepoint_sports.lab.paper_simulation import paper_camera, paper_points
+from fivepoint_sports.outputs.camera_csv import read_camera_csv
 
 runner = CliRunner(env={"COLUMNS": "200"})
 
@@ -333,7 +333,7 @@ def test_a_file_named_twice_is_calibrated_once(tmp_path: Path) -> None:
 
 
 def test_resume_on_an_older_csv_says_which_columns_the_new_rows_lack(tmp_path: Path) -> None:
-    from fivepoint_sports.export import CSV_COLUMNS
+    from fivepoint_sports.outputs.camera_csv import CSV_COLUMNS
 
     out = tmp_path / "c.csv"
     out.write_text(",".join([*CSV_COLUMNS, "method"]) + "\n")  # an older version's header

@@ -18,17 +18,12 @@ import numpy as np
 import pytest
 import yaml
 
-from fivepoint_sports.courts import (
-    Court,
-    CourtFileError,
-    CourtLine,
-    court_table,
-    draw_birdseye,
-    evaluate,
-    list_courts,
-    load_court,
-    points_on_line,
-)
+from fivepoint_sports.cli.courts import court_table
+from fivepoint_sports.courts.expressions import evaluate
+from fivepoint_sports.courts.loader import list_courts, load_court
+from fivepoint_sports.courts.model import Court, CourtLine, points_on_line
+from fivepoint_sports.errors import CourtFileError
+from fivepoint_sports.outputs.court_diagram import draw_birdseye
 
 COURTS = ["badminton", "basketball", "basketball_nba", "soccer", "tennis", "volleyball"]
 FT, INCH = 0.3048, 0.0254

@@ -12,24 +12,20 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fivepoint_sports.detection import (
+from fivepoint_sports.detect.ellipses import detect_ellipse, detect_ellipses
+from fivepoint_sports.detect.lines import (
     LOOKS,
     ImageLine,
     bending,
-    detect_ellipse,
-    detect_ellipses,
     detect_lines,
-    group_by_direction,
-    grown_convex,
     hough_segments,
-    line_evidence,
     lines_on_surface,
-    mask_nonzero,
     painted_lines,
-    ridge_strength,
-    surface_margin,
-    surface_mask,
 )
+from fivepoint_sports.detect.pixels import mask_nonzero
+from fivepoint_sports.detect.ridge import line_evidence, ridge_strength
+from fivepoint_sports.detect.surface import grown_convex, surface_margin, surface_mask
+from fivepoint_sports.detect.vanishing import group_by_direction
 
 
 def _field(h: int = 480, w: int = 640, seed: int = 0) -> np.ndarray:

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 from fivepoint_sports.camera import Camera
-from fivepoint_sports.courts import load_court
-from fivepoint_sports.evaluation import (
+from fivepoint_sports.courts.loader import load_court
+from fivepoint_sports.lab.evaluation import (
     WC14_TEMPLATE_M,
     back_project_pixels,
     camera_errors,

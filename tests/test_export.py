@@ -8,8 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fivepoint_sports.export import CSV_COLUMNS, CameraCsvWriter, camera_from_row, read_camera_csv
-from fivepoint_sports.simulation import paper_camera
+from fivepoint_sports.lab.paper_simulation import paper_camera
+from fivepoint_sports.outputs.camera_csv import (
+    CSV_COLUMNS,
+    CameraCsvWriter,
+    camera_from_row,
+    read_camera_csv,
+)
 
 CAM = paper_camera()
 

@@ -13,12 +13,14 @@ import numpy as np
 import pytest
 from typer.testing import CliRunner
 
-from fivepoint_sports import batch
-from fivepoint_sports.batch import Chunk, FrameRecord, InOrder, plan_chunks, run_chunk
+from fivepoint_sports.batch import parallel
+from fivepoint_sports.batch.plan import Chunk, plan_chunks
+from fivepoint_sports.batch.run import InOrder, run_chunk
 from fivepoint_sports.cli import app
-from fivepoint_sports.courts import load_court
-from fivepoint_sports.export import camera_from_row, read_camera_csv
-from fivepoint_sports.render import render_clip
+from fivepoint_sports.courts.loader import load_court
+from fivepoint_sports.frames.result import FrameRecord
+from fivepoint_sports.outputs.camera_csv import camera_from_row, read_camera_csv
+from fivepoint_sports.synth.clip import render_clip
 
 FRAMES = 24
 runner = CliRunner(env={"COLUMNS": "200"})
@@ -190,11 +192,11 @@ def test_scheduler_errors_are_clean(clips: list[Path], tmp_path: Path,
     assert not out.exists()
     pytest.importorskip("distributed")
 
-    class QuickRunner(batch.ParallelRunner):
+    class QuickRunner(parallel.ParallelRunner):
         def __init__(self, workers: int | None = None, scheduler: str | None = None) -> None:
             super().__init__(workers, scheduler, connect_timeout_s=1.0)
 
-    monkeypatch.setattr(batch, "ParallelRunner", QuickRunner)
+    monkeypatch.setattr(parallel, "ParallelRunner", QuickRunner)
     code, output = calibrate(clips[0], "--csv", out, "--scheduler", "tcp://127.0.0.1:1")
     assert code == 1 and "cannot reach the Dask scheduler" in output
     assert "Traceback" not in output
@@ -227,7 +229,7 @@ def test_images_of_a_folder_are_planned_in_chunks(tmp_path: Path) -> None:
 
 def test_a_failing_task_is_reported_and_the_others_go_on(clips: list[Path]) -> None:
     chunks = plan_chunks([str(clips[0])], 12)
-    with batch.ParallelRunner(workers=1) as pool:
+    with parallel.ParallelRunner(workers=1) as pool:
         outcomes = list(pool.run([chunks[0]], "no_such_court"))
         assert len(outcomes) == 1 and outcomes[0].records == []
         assert "no_such_court" in outcomes[0].error
@@ -237,16 +239,16 @@ def test_a_failing_task_is_reported_and_the_others_go_on(clips: list[Path]) -> N
 
 def test_the_command_reports_a_failed_chunk_and_exits_1(clips: list[Path], tmp_path: Path,
                                                         monkeypatch: pytest.MonkeyPatch) -> None:
-    class InProcess(batch.ParallelRunner):  # chunk 0 fails, the others run here
+    class InProcess(parallel.ParallelRunner):  # chunk 0 fails, the others run here
         def start(self) -> InProcess:
             return self
 
         def run(self, chunks, court, **options):  # type: ignore[override]
-            yield batch.ChunkOutcome(0, chunks[0], [], "ValueError: boom")
+            yield parallel.ChunkOutcome(0, chunks[0], [], "ValueError: boom")
             for i, chunk in enumerate(chunks[1:], start=1):
-                yield batch.ChunkOutcome(i, chunk, run_chunk(chunk, court, **options))
+                yield parallel.ChunkOutcome(i, chunk, run_chunk(chunk, court, **options))
 
-    monkeypatch.setattr(batch, "ParallelRunner", InProcess)
+    monkeypatch.setattr(parallel, "ParallelRunner", InProcess)
     out = tmp_path / "c.csv"
     result = runner.invoke(app, ["calibrate", str(clips[0]), "--court", "tennis", "--csv",
                                  str(out), "--workers", "2", "--chunk-frames", "20"])

@@ -14,11 +14,11 @@ from synthetic import court_candidates, draw_frame
 from typer.testing import CliRunner
 
 from fivepoint_sports import Camera, load_court
-from fivepoint_sports.batch import STD_COLUMNS
 from fivepoint_sports.cli import app
-from fivepoint_sports.pipeline import calibrate_image
-from fivepoint_sports.registration import canonical_camera
-from fivepoint_sports.visualisation import draw_debug
+from fivepoint_sports.frames.cold import calibrate_image
+from fivepoint_sports.outputs.camera_csv import STD_COLUMNS
+from fivepoint_sports.outputs.debug_sheet import draw_debug
+from fivepoint_sports.register.search import canonical_camera
 
 # each sport's main camera, asymmetric (off the court's symmetry planes, a little roll)
 SCENES = {
@@ -153,7 +153,7 @@ def test_every_candidate_camera_explains_its_own_matches(sport: str) -> None:
 def test_a_frame_that_fits_no_court_is_looked_at_again(monkeypatch) -> None:
     # the first look's registration finds nothing (as when the line detector's draw lost a court
     # line): the second look, the pixel grid scanned half-turned, gives the camera
-    import fivepoint_sports.pipeline as pipeline
+    import fivepoint_sports.frames.cold as pipeline
 
     court, truth = load_court("soccer"), SCENES["soccer"]
     img = draw_frame(court, truth, surface=SURFACES["soccer"], seed=1, occluders=6)
@@ -189,7 +189,7 @@ def test_a_circle_without_its_line_gives_way_to_the_next(monkeypatch) -> None:
     # the end of the centre circle without the halfway line, and the penalty area with its arc
     # (as in WC14's frame 172): the centre circle makes no hypothesis, the penalty arc on the
     # penalty area's front does
-    import fivepoint_sports.pipeline as pipeline
+    import fivepoint_sports.frames.cold as pipeline
 
     court = load_court("soccer")
     truth = Camera.from_angles(74.8, 83.6, 0.0, [0.4, -73.9, 13.5], 3200.0, [639.5, 359.5])
@@ -224,7 +224,8 @@ def test_a_frame_of_another_size_is_calibrated_at_the_working_width(scale: float
 
 def test_a_result_is_mapped_back_to_the_frame_pixels() -> None:
     # camera, keypoints, reference points and RMS of a frame calibrated at twice its size
-    from fivepoint_sports.pipeline import FrameResult, to_frame_pixels
+    from fivepoint_sports.frames.result import FrameResult
+    from fivepoint_sports.frames.working_size import to_frame_pixels
 
     cam = SCENES["soccer"]
     big = FrameResult("ok", cam.with_stats(1.0, None).resized(2.0), "five_point",
@@ -237,7 +238,7 @@ def test_a_result_is_mapped_back_to_the_frame_pixels() -> None:
 
 
 def test_working_scale() -> None:
-    from fivepoint_sports.pipeline import working_scale
+    from fivepoint_sports.frames.working_size import working_scale
 
     assert working_scale((720, 1280)) == 1.0 and working_scale((640, 1138)) == 1.0
     assert working_scale((1280, 720)) == 1.0  # a portrait frame of the same diagonal

@@ -8,9 +8,10 @@ import pytest
 from conftest import rotation_error_deg
 
 from fivepoint_sports import load_court
-from fivepoint_sports.camera_paths import broadcast_camera_path
-from fivepoint_sports.pipeline import calibrate_image
-from fivepoint_sports.render import get_renderer, render_frame, simulate_people
+from fivepoint_sports.frames.cold import calibrate_image
+from fivepoint_sports.synth.camera_paths import broadcast_camera_path
+from fivepoint_sports.synth.people import simulate_people
+from fivepoint_sports.synth.renderer import get_renderer, render_frame
 
 SPORTS = ("soccer", "tennis", "volleyball", "badminton", "basketball")
 CASES = [(sport, seed, frame) for sport in SPORTS for seed, frame in ((5, 0), (6, 60))]

@@ -15,14 +15,14 @@ import pytest
 from synthetic import draw_frame
 
 from fivepoint_sports import Camera, load_court
-from fivepoint_sports.pipeline import FrameResult
-from fivepoint_sports.recording import (
-    Recording,
+from fivepoint_sports.frames.result import FrameResult
+from fivepoint_sports.outputs.construction import (
     chen_geometry,
     ground_footprint,
     l2_image_direction,
     line_through,
 )
+from fivepoint_sports.outputs.recording import Recording
 
 W, H = 320, 180
 REFERENCE = "right_near_goal_post_top"
@@ -344,7 +344,7 @@ def _free_port() -> int:
 
 def test_spawn_and_serve_are_best_effort(tmp_path, scene, monkeypatch):
     """Without the `rerun` command, spawn and serve warn and the file is still written."""
-    import fivepoint_sports.recording as recording
+    import fivepoint_sports.outputs.recording as recording
 
     court, cam, keypoints, _, image = scene
     monkeypatch.setattr(recording.shutil, "which", lambda name: None)

@@ -9,17 +9,19 @@ from hypothesis import HealthCheck, given, settings
 from scipy.optimize import least_squares
 
 from fivepoint_sports import Camera, solve_five_point
-from fivepoint_sports.refinement import (
+from fivepoint_sports.camera import rodrigues
+from fivepoint_sports.lab.paper_simulation import paper_camera, paper_points
+from fivepoint_sports.solve.covariance import (
     angle_std_deg,
     line_fit_covariance,
-    line_residuals_and_jacobian,
     line_sample_variance,
+)
+from fivepoint_sports.solve.refine import (
+    line_residuals_and_jacobian,
     refine,
     refine_point_to_line,
     residuals_and_jacobian,
-    rodrigues,
 )
-from fivepoint_sports.simulation import paper_camera, paper_points
 
 PAPER = paper_camera()
 FIVE, CUBE = paper_points()

@@ -8,23 +8,21 @@ import pytest
 from synthetic import court_candidates, draw_frame
 
 from fivepoint_sports import Camera, load_court
-from fivepoint_sports.courts import Court
-from fivepoint_sports.detection import ImageEllipse, ImageLine, LineEvidence, line_evidence
-from fivepoint_sports.pipeline import calibrate_image
-from fivepoint_sports.registration import (
+from fivepoint_sports.courts.model import Court
+from fivepoint_sports.detect.ellipses import ImageEllipse
+from fivepoint_sports.detect.lines import ImageLine
+from fivepoint_sports.detect.ridge import LineEvidence, line_evidence
+from fivepoint_sports.frames.cold import calibrate_image
+from fivepoint_sports.register.hypotheses import circle_hypotheses, plausible
+from fivepoint_sports.register.matching import (
     REFINE_SCHEDULE,
-    _coarse,
-    _refine_levels,
-    agreed,
     brighter_on_both_sides,
-    circle_hypotheses,
-    model_lines,
-    plausible,
     refine_camera_to_lines,
+    refine_levels,
     ridge_floor,
-    score_hypotheses,
-    unexplained_support,
 )
+from fivepoint_sports.register.model import coarse_model, model_lines
+from fivepoint_sports.register.scoring import agreed, score_hypotheses, unexplained_support
 
 
 def _image_line(camera: Camera, a: tuple[float, float], b: tuple[float, float]) -> ImageLine:
@@ -109,7 +107,7 @@ def test_a_thinned_model_scores_the_court_as_the_full_one(every: int) -> None:
     model = model_lines(court)
     H = truth.homography[None]
     full = score_hypotheses(H, evidence, model)[0]
-    thinned = score_hypotheses(H, evidence, _coarse(model, every))[0]
+    thinned = score_hypotheses(H, evidence, coarse_model(model, every))[0]
     assert full > 1000
     assert thinned == pytest.approx(full, rel=0.1)
 
@@ -122,10 +120,10 @@ def test_the_refinement_split_after_its_first_level_is_the_whole_refinement() ->
     start = Camera.look_at([4.0, -60.0, 18.0], [23.0, 3.0, 0.0], 1250.0, [640.0, 360.0], -0.2)
     floor = ridge_floor(evidence)
     whole, _ = refine_camera_to_lines(start, evidence, model, floor)
-    first, going = _refine_levels(start, evidence, model, floor, REFINE_SCHEDULE[:1],
+    first, going = refine_levels(start, evidence, model, floor, REFINE_SCHEDULE[:1],
                                   converge=False)
     assert going
-    rest, _ = _refine_levels(first, evidence, model, floor, REFINE_SCHEDULE[1:])
+    rest, _ = refine_levels(first, evidence, model, floor, REFINE_SCHEDULE[1:])
     np.testing.assert_array_equal(rest.R, whole.R)
     np.testing.assert_array_equal(rest.centre, whole.centre)
     assert rest.focal_px == whole.focal_px
@@ -215,7 +213,7 @@ def _boards_behind_far_touchline(court: Court, truth: Camera, fade: float, behin
 def test_a_faint_touchline_is_matched_before_the_foot_of_the_boards(monkeypatch) -> None:
     # a far touchline faded to a quarter of its contrast, a dark board whose foot runs 8 px
     # behind it: the foot's step edge is the stronger ridge, but not brighter on both sides
-    import fivepoint_sports.registration as registration
+    import fivepoint_sports.register.matching as registration
 
     court = load_court("soccer")
     truth = Camera.look_at([3.0, -62.0, 19.0], [24.0, 2.0, 0.0], 1300.0, [640.0, 360.0], -0.6)
@@ -257,7 +255,7 @@ def test_a_hypothesis_on_a_faint_touchline_is_not_dragged_to_a_dotted_trim(monke
     # the halfway line, the centre circle and a far touchline at half its contrast; 14 px
     # behind it the dark boards with a dotted bright trim at their foot: too broken to be a
     # line of its own, but a ridge the refinement's widest search takes for the touchline
-    import fivepoint_sports.registration as registration
+    import fivepoint_sports.register.search as registration
 
     court = load_court("soccer")
     truth = Camera.look_at([8.0, -80.0, 18.0], [10.0, 8.0, 0.0], 2600.0, [640.0, 360.0], -0.6)

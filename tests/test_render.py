@@ -18,17 +18,16 @@ import pytest
 import yaml
 
 from fivepoint_sports.camera import Camera
-from fivepoint_sports.camera_paths import broadcast_camera_path, broadcast_rigs
-from fivepoint_sports.courts import CourtFileError, load_court
-from fivepoint_sports.export import CSV_COLUMNS, camera_from_row, read_camera_csv
-from fivepoint_sports.render import (
+from fivepoint_sports.courts.loader import load_court
+from fivepoint_sports.errors import CourtFileError
+from fivepoint_sports.outputs.camera_csv import CSV_COLUMNS, camera_from_row, read_camera_csv
+from fivepoint_sports.synth.camera_paths import broadcast_camera_path, broadcast_rigs
+from fivepoint_sports.synth.clip import make_points_sample, render_clip
+from fivepoint_sports.synth.people import People
+from fivepoint_sports.synth.renderer import Renderer, render_frame
+from fivepoint_sports.synth.venue import (
     CAMERA_CLEARANCE_M,
-    People,
-    Renderer,
     camera_clearance,
-    make_points_sample,
-    render_clip,
-    render_frame,
     stand_floor,
     venue_for,
 )
@@ -65,7 +64,7 @@ def bilinear(img: np.ndarray, uv: np.ndarray) -> np.ndarray:
 
 
 def test_same_seed_same_frame_different_seed_different(tennis, tennis_main):
-    from fivepoint_sports import render
+    from fivepoint_sports.synth import renderer as render
 
     render._RENDERERS.clear()  # rebuild the textures too
     a, ta = render_frame(tennis, tennis_main, seed=5)

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 
-from fivepoint_sports.simulation import PAPER_SIGMA3, compare_with_paper, run_noise_study
+from fivepoint_sports.lab.paper_simulation import PAPER_SIGMA3, compare_with_paper, run_noise_study
 
 
 def test_zero_noise_is_exact_for_every_method() -> None:

@@ -15,7 +15,7 @@ from fivepoint_sports import (
     solve_five_point,
     solve_five_point_batch,
 )
-from fivepoint_sports.simulation import paper_camera, paper_points
+from fivepoint_sports.lab.paper_simulation import paper_camera, paper_points
 
 PAPER = paper_camera()
 FIVE, _ = paper_points()

@@ -11,11 +11,11 @@ from conftest import rotation_error_deg
 from typer.testing import CliRunner
 
 from fivepoint_sports import load_court
+from fivepoint_sports.batch.sources import read_frames
 from fivepoint_sports.cli import app
-from fivepoint_sports.export import camera_from_row, read_camera_csv
-from fivepoint_sports.render import render_clip
-from fivepoint_sports.sources import read_frames
-from fivepoint_sports.tracking import Tracker, is_cut
+from fivepoint_sports.frames.tracking import Tracker, is_cut
+from fivepoint_sports.outputs.camera_csv import camera_from_row, read_camera_csv
+from fivepoint_sports.synth.clip import render_clip
 
 SAMPLE = Path(__file__).resolve().parents[1] / "samples" / "tennis_broadcast.mp4"
 

@@ -1,0 +1,184 @@
+"""Chunks run in local processes or on a Dask cluster, each yielded as it finishes."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any, NamedTuple
+
+import cv2
+import numpy as np
+
+from ..courts.model import Court
+from ..frames.result import FrameRecord
+from .plan import Chunk
+from .run import run_chunk
+
+
+# -- parallel runs ---------------------------------------------------------------------------------
+class ParallelError(RuntimeError):
+    """A parallel run cannot start or go on (no dask, no scheduler, a worker process died)."""
+
+
+class ChunkError(RuntimeError):
+    """A chunk's task raised: the original error as text (every exception type does not
+    survive pickling back to the parent)."""
+
+
+def _run_chunk_guarded(*args: Any, **kwargs: Any) -> list[FrameRecord]:
+    """:func:`run_chunk`, with its errors as :class:`ChunkError`."""
+    try:
+        return run_chunk(*args, **kwargs)
+    except Exception as exc:
+        raise ChunkError(f"{type(exc).__name__}: {exc}") from None
+
+
+class ChunkOutcome(NamedTuple):
+    """A finished chunk: its position in the plan, its records, or the error that stopped it."""
+
+    position: int
+    chunk: Chunk
+    records: list[FrameRecord]
+    error: str | None = None
+
+
+def _message(exc: BaseException) -> str:
+    return str(exc) if isinstance(exc, ChunkError) else f"{type(exc).__name__}: {exc}"
+
+
+def _init_worker() -> None:  # pragma: no cover - runs in the worker processes
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C and stops us
+    cv2.setNumThreads(1)  # one process per core
+
+
+class ParallelRunner:
+    """Runs chunks in local processes (``workers``; 0 or None: one per CPU core) or, with
+    ``scheduler`` (``tcp://host:port``), on a Dask distributed cluster, yielding each chunk as
+    it finishes (any order)::
+
+        with ParallelRunner(workers=4) as runner:
+            for outcome in runner.run(plan_chunks(inputs, 500), court):
+                ...
+
+    Dask workers need fivepoint_sports installed and must read the inputs at the same
+    (absolute) paths. :meth:`start` (or entering) raises :class:`ParallelError` when dask is
+    not installed or the scheduler cannot be reached; leaving on an exception cancels the
+    chunks not done and stops the local worker processes.
+    """
+
+    def __init__(self, workers: int | None = None, scheduler: str | None = None,
+                 connect_timeout_s: float = 10.0) -> None:
+        self.workers = workers or os.cpu_count() or 1
+        self.scheduler = scheduler
+        self.connect_timeout_s = connect_timeout_s
+        self._pool: Any = None
+        self._client: Any = None
+        self._futures: list[Any] = []
+
+    def start(self) -> ParallelRunner:
+        if self._pool is not None or self._client is not None:
+            return self
+        if self.scheduler is None:
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
+
+            self._pool = ProcessPoolExecutor(self.workers,
+                                             mp_context=multiprocessing.get_context("spawn"),
+                                             initializer=_init_worker)
+            return self
+        try:
+            import distributed
+        except ImportError:
+            raise ParallelError("--scheduler needs dask: pip install 'dask[distributed]' (or "
+                                "the fivepoint-sports[dask] extra)") from None
+        try:
+            self._client = distributed.Client(self.scheduler,
+                                              timeout=f"{self.connect_timeout_s}s")
+        except Exception as exc:  # OSError, TimeoutError, ValueError (bad address), ...
+            raise ParallelError(f"cannot reach the Dask scheduler at {self.scheduler}: "
+                                f"{exc}") from None
+        return self
+
+    def __enter__(self) -> ParallelRunner:
+        return self.start()
+
+    def __exit__(self, exc_type: Any, exc: Any, tb: Any) -> None:
+        self.close(abort=exc_type is not None)
+
+    def run(self, chunks: list[Chunk], court: Court | str, *,
+            principal_point: np.ndarray | None = None, track: bool = True,
+            fix_position: bool = True, debug_dir: str | Path | None = None,
+            ) -> Iterator[ChunkOutcome]:
+        """Submit every chunk, yield each as it completes. A chunk whose task raised comes
+        with ``error`` (its frames stay undone: a resumed run does them)."""
+        self.start()
+        options = {"principal_point": principal_point, "track": track,
+                   "fix_position": fix_position,
+                   "debug_dir": None if debug_dir is None else os.path.abspath(debug_dir)}
+        if self._client is not None:
+            yield from self._run_dask(chunks, court, options)
+            return
+        from concurrent.futures import as_completed
+        from concurrent.futures.process import BrokenProcessPool
+
+        position = {}
+        for i, chunk in enumerate(chunks):
+            fut = self._pool.submit(_run_chunk_guarded, chunk, court, **options)
+            position[fut] = i
+            self._futures.append(fut)
+        for fut in as_completed(position):
+            i = position[fut]
+            try:
+                records = fut.result()
+            except BrokenProcessPool as exc:
+                raise ParallelError(f"a worker process died ({exc})") from None
+            except Exception as exc:
+                yield ChunkOutcome(i, chunks[i], [], _message(exc))
+                continue
+            yield ChunkOutcome(i, chunks[i], records)
+
+    def _run_dask(self, chunks: list[Chunk], court: Court | str,
+                  options: dict[str, Any]) -> Iterator[ChunkOutcome]:
+        import distributed
+
+        client = self._client
+        court_data = client.scatter(court, broadcast=True, hash=False)
+        position, futures = {}, []
+        for i, chunk in enumerate(chunks):
+            fut = client.submit(_run_chunk_guarded, chunk, court_data, pure=False, **options)
+            position[fut.key] = i
+            futures.append(fut)
+        self._futures.extend(futures)
+        for fut in distributed.as_completed(futures):
+            i = position[fut.key]
+            try:
+                records = fut.result()
+            except Exception as exc:  # the task's own error, KilledWorker, ...
+                yield ChunkOutcome(i, chunks[i], [], _message(exc))
+                continue
+            yield ChunkOutcome(i, chunks[i], records)
+            fut.release()
+
+    def close(self, abort: bool = False) -> None:
+        """Shut down; with ``abort``, first cancel the chunks not done and stop the workers."""
+        if self._pool is not None:
+            pool, self._pool = self._pool, None
+            if abort:
+                for fut in self._futures:
+                    fut.cancel()
+                for process in list((getattr(pool, "_processes", None) or {}).values()):
+                    if process.is_alive():
+                        process.terminate()
+            pool.shutdown(wait=True, cancel_futures=True)
+        if self._client is not None:
+            client, self._client = self._client, None
+            try:
+                if abort and self._futures:
+                    client.cancel(self._futures)
+            finally:
+                client.close()
+        self._futures = []
+

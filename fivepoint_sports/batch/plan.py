@@ -1,0 +1,145 @@
+"""A run planned as :class:`Chunk` s: one video's frames ``start..stop-1``, or consecutive images
+of one folder, each calibrated on its own (its tracker cold-starts at its first frame), so that
+a chunked run gives the same rows in one process as in many, whatever order the chunks finish
+in.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterable
+from dataclasses import dataclass
+from itertools import groupby
+from pathlib import Path
+
+import cv2
+
+from .sources import VIDEO_SUFFIXES, expand_inputs
+
+#: frames per task of a parallel run unless told otherwise
+DEFAULT_CHUNK_FRAMES = 500
+
+
+def _is_video(path: str) -> bool:
+    return Path(path).suffix.lower() in VIDEO_SUFFIXES
+
+
+def sequences(paths: list[str]) -> list[list[str]]:
+    """Inputs that follow one another as one camera's frames: each video alone, the images of
+    one folder together (in name order); tracking runs within a sequence, a cut restarts it."""
+    def key(p: str) -> tuple[str, str]:
+        return ("video", p) if _is_video(p) else ("images", str(Path(p).parent))
+
+    return [list(group) for _, group in groupby(paths, key=key)]
+
+
+def _video_length(path: str) -> int:
+    """Frames of a video as its container says: 0 when it does not say, 1 when the file cannot
+    be opened (it will give one row saying why)."""
+    cap = cv2.VideoCapture(path)
+    try:
+        return max(int(cap.get(cv2.CAP_PROP_FRAME_COUNT)), 0) if cap.isOpened() else 1
+    finally:
+        cap.release()
+
+
+@dataclass(frozen=True)
+class Chunk:
+    """One task: frames ``start .. stop - 1`` of one video (``stop`` None: to its end), or the
+    images ``sources`` of one folder, in order.
+
+    Frames listed in ``skip`` (source, frame) are already done: they are read and tracked
+    through (so that the frames after them track as they did) but not returned. ``files`` are
+    the absolute paths read (``sources`` are the names as given, written to the CSV);
+    ``expected`` is how many frames the chunk should return (0 when unknown).
+    """
+
+    sources: tuple[str, ...]
+    files: tuple[str, ...]
+    video: bool
+    start: int = 0
+    stop: int | None = None
+    skip: frozenset[tuple[str, int]] = frozenset()
+    expected: int = 0
+
+    @property
+    def label(self) -> str:
+        if self.video:
+            end = "end" if self.stop is None else str(self.stop - 1)
+            return f"{self.sources[0]} frames {self.start}-{end}"
+        if len(self.sources) == 1:
+            return self.sources[0]
+        return f"{self.sources[0]} .. {self.sources[-1]} ({len(self.sources)} images)"
+
+
+def _bounds(n: int, step: int | None) -> list[tuple[int, int | None]]:
+    """Chunk boundaries of a video of ``n`` frames (0: unknown); the last runs to the end."""
+    if not step or n <= step:
+        return [(0, None)]
+    starts = list(range(0, n, step))
+    return [(s, s + step) for s in starts[:-1]] + [(starts[-1], None)]
+
+
+def plan_chunks(inputs: list[str], chunk_frames: int | None = None,
+                done: Iterable[tuple[str, int]] = frozenset()) -> list[Chunk]:
+    """The chunks of a run, in input order.
+
+    ``chunk_frames`` frames (or images of one folder) per chunk; None or 0: one chunk per video
+    and per folder sequence. Frames in ``done`` (source, frame) are not calibrated again: a
+    chunk with every frame done is dropped, the others start at their first missing frame
+    (a cold start there) and stop after their last one, the done frames in between skipped.
+    """
+    if chunk_frames is not None and chunk_frames < 0:
+        raise ValueError(f"chunk_frames must be >= 0, got {chunk_frames}")
+    step = chunk_frames or None
+    done_by_source: dict[str, set[int]] = {}
+    for source, index in done:
+        done_by_source.setdefault(source, set()).add(int(index))
+    chunks: list[Chunk] = []
+    for group in sequences(expand_inputs(inputs)):
+        if _is_video(group[0]):
+            for path in group:
+                chunks.extend(_video_chunks(path, step, done_by_source.get(path, set())))
+            continue
+        for i in range(0, len(group), step or len(group)):
+            piece = group[i:i + (step or len(group))]
+            missing = [k for k, p in enumerate(piece) if 0 not in done_by_source.get(p, ())]
+            if not missing:
+                continue
+            piece = piece[missing[0]:missing[-1] + 1]
+            skip = frozenset((p, 0) for p in piece if 0 in done_by_source.get(p, ()))
+            chunks.append(Chunk(tuple(piece), tuple(os.path.abspath(p) for p in piece), False,
+                                skip=skip, expected=len(missing)))
+    return chunks
+
+
+def _video_chunks(path: str, step: int | None, done: set[int]) -> list[Chunk]:
+    n = _video_length(path)
+    out = []
+    for start, stop in _bounds(n, step):
+        if stop is None and n == 0:  # length unknown: from the first missing frame to the end
+            first = next(i for i in range(start, start + len(done) + 1) if i not in done)
+            missing, last_stop = [first], None
+        else:
+            end = n if stop is None else stop
+            missing = [i for i in range(start, end) if i not in done]
+            if not missing:
+                continue
+            # the last chunk reads to the end of the video if its last frame is missing (the
+            # container's count may be short), else it stops after its last missing frame
+            last_stop = None if stop is None and missing[-1] == n - 1 else missing[-1] + 1
+        first = missing[0]
+        between = (i for i in done if i >= first) if last_stop is None else \
+            (i for i in range(first, last_stop) if i in done)
+        skip = frozenset((path, i) for i in between)
+        out.append(Chunk((path,), (os.path.abspath(path),), True, first, last_stop, skip,
+                         len(missing) if n else 0))
+    return out
+
+
+def total_expected(chunks: Iterable[Chunk]) -> int | None:
+    """Frames the chunks should give (None when a video does not say its length)."""
+    chunks = list(chunks)
+    if any(c.video and c.expected == 0 for c in chunks):
+        return None
+    return sum(c.expected for c in chunks) or None

@@ -1,0 +1,226 @@
+"""Court-line pixels: a painted line is a thin bright ridge between darker surface on both
+sides, so its Hessian has one strongly negative eigenvalue (across the line) and one near zero
+(along it). The ridge measure is computed at the scales the court model's line widths take in
+broadcast images, restricted to the playing surface (:mod:`.surface`) and thinned by non-maximum
+suppression across the ridge: :class:`LineEvidence`.
+
+Reference: Steger, "An unbiased detector of curvilinear structures", PAMI 1998.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from ..courts.model import Court
+from .pixels import mask_nonzero, smooth_luminance, to_gray
+from .surface import is_grey, surface_mask
+
+#: Gaussian scales (px) of the ridge detector: lines from ~2 to ~10 px wide
+RIDGE_SCALES = (1.2, 2.4)
+#: a line pixel's ridge strength must exceed this many robust deviations of the field's
+RIDGE_K = 6.0
+#: and this absolute floor (grey levels, scale-normalised)
+RIDGE_MIN = 3.0
+#: weight of the slope across a ridge against its curvature. 0.5 halves a step edge's response
+#: against a dimmer line's, but on WorldCup 2014 and VNL frames it loses more real lines (thin far
+#: ones, lines along mowing stripes or court boundaries) than false ones: off by default
+SLOPE_WEIGHT = 0.0
+#: Farin's two-sided test (a line pixel brighter than the surface on both sides by this many
+#: grey levels) removes what edges leave, but real court lines often border a darker zone on one
+#: side only: measured on WorldCup 2014 (35 frames) and VNL (60), completeness fell from 32/35
+#: and 60/60 to 28/35 and 54/60, so it is off by default (None)
+SIDE_CONTRAST: float | None = None
+#: ridges this close to the image border are the border's, not the court's
+BORDER_PX = 6
+
+
+@dataclass
+class LineEvidence:
+    """What the image says about painted lines.
+
+    ``ridge``: (H, W) float32 ridge strength; ``pixels``: (H, W) bool thinned line pixels;
+    ``field``: (H, W) bool playing-surface mask; ``distance``: (H, W) float32 distance (px) to the
+    nearest line pixel; ``normal``: (H, W, 2) float32 unit normal across the ridge at the
+    candidate line pixels, zero elsewhere (:func:`ridge_strength` gives it everywhere);
+    ``gray``: (H, W) float32 smoothed grey levels of a colour frame, for the two-sided test of
+    the matching (``register.matching.match_samples``), None for a grey frame.
+    """
+
+    ridge: np.ndarray
+    pixels: np.ndarray
+    field: np.ndarray
+    distance: np.ndarray
+    normal: np.ndarray
+    gray: np.ndarray | None = None
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        return self.ridge.shape  # type: ignore[return-value]
+
+
+def ridge_strength(gray: np.ndarray, scales: tuple[float, ...] = RIDGE_SCALES,
+                   with_scale: bool = False, slope_weight: float | None = None,
+                   ) -> tuple[np.ndarray, ...]:
+    """Scale-normalised bright-ridge strength and the unit normal across the ridge (and, with
+    ``with_scale``, the scale that gave it).
+
+    At each scale s the Hessian's eigenvalues l1 <= l2 give ``s^2 (-l1 - |l2|)``: strong for a
+    bright line of width ~2s, small for blobs and flat texture. Beside a step edge the image
+    is curved too, but it also slopes across: ``slope_weight s |g . n|`` (default
+    :data:`SLOPE_WEIGHT`) is subtracted, which favours the symmetric profile of a line, flat at
+    its centre (Steger 1998).
+    """
+    best, which, hessians = _ridge(gray, scales, slope_weight)
+    picked = [np.choose(which, [h[i] for h in hessians]) for i in range(3)]
+    normal = np.stack(_minor_axis(*picked), axis=-1)
+    if not with_scale:
+        return best, normal
+    return best, normal, np.asarray(scales, np.float32)[which]
+
+
+def _ridge(gray: np.ndarray, scales: tuple[float, ...], slope_weight: float | None
+           ) -> tuple[np.ndarray, np.ndarray, list[tuple[np.ndarray, ...]]]:
+    """The ridge strength (see :func:`ridge_strength`), the index of the scale that gave it
+    (uint8) and the Hessian (gxx, gyy, gxy) at every scale, for normals where they are needed."""
+    slope_weight = SLOPE_WEIGHT if slope_weight is None else slope_weight
+    best = np.zeros(gray.shape, np.float32)
+    which = np.zeros(gray.shape, np.uint8)
+    hessians = []
+    for i, s in enumerate(scales):
+        g = cv2.GaussianBlur(gray, (0, 0), s)
+        gxx = cv2.Sobel(g, cv2.CV_32F, 2, 0, ksize=3, scale=0.25)
+        gyy = cv2.Sobel(g, cv2.CV_32F, 0, 2, ksize=3, scale=0.25)
+        gxy = cv2.Sobel(g, cv2.CV_32F, 1, 1, ksize=3, scale=0.25)
+        hessians.append((gxx, gyy, gxy))
+        # l1,2 = t/2 -+ root: -l1 - |l2| is -t where l2 >= 0 and 2 root where l2 < 0
+        # (in place: each full-frame temporary costs as much as the arithmetic)
+        half_diff = np.subtract(gxx, gyy)
+        half_diff *= 0.5
+        root = cv2.magnitude(half_diff, gxy)
+        root *= 2.0
+        strength = np.add(gxx, gyy)
+        np.negative(strength, out=strength)
+        np.minimum(strength, root, out=strength)
+        np.maximum(strength, 0.0, out=strength)
+        strength *= np.float32(s * s)
+        if slope_weight:
+            ex, ey = _minor_axis(gxx, gyy, gxy)
+            gx = cv2.Sobel(g, cv2.CV_32F, 1, 0, ksize=3, scale=0.125)
+            gy = cv2.Sobel(g, cv2.CV_32F, 0, 1, ksize=3, scale=0.125)
+            strength = np.maximum(0.0, strength - slope_weight * s * np.abs(gx * ex + gy * ey))
+        if i == 0:
+            best = strength
+            continue
+        which[strength > best] = i
+        np.maximum(best, strength, out=best)
+    return best, which, hessians
+
+
+def frame_ridge(image: np.ndarray) -> tuple:
+    """The ridge of a frame at :data:`RIDGE_SCALES` as :func:`line_evidence` uses it (strength,
+    scale index, Hessians): the same whatever surface the line pixels are taken on."""
+    return _ridge(to_gray(image), RIDGE_SCALES, None)
+
+
+def _normals_at(which: np.ndarray, hessians: list[tuple[np.ndarray, ...]], ys: np.ndarray,
+                xs: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
+    """(H, W, 2) ridge normals at the pixels (ys, xs), zero elsewhere."""
+    k = which[ys, xs]
+    picked = [np.choose(k, [h[i][ys, xs] for h in hessians]) for i in range(3)]
+    normal = np.zeros(shape + (2,), np.float32)
+    normal[ys, xs] = np.stack(_minor_axis(*picked), axis=-1)
+    return normal
+
+
+def _minor_axis(gxx: np.ndarray, gyy: np.ndarray, gxy: np.ndarray
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Unit eigenvector of the Hessian's smaller eigenvalue (across a bright ridge); zero where
+    the Hessian is."""
+    diff = 0.5 * (gxx - gyy)
+    root = cv2.magnitude(diff, gxy)
+    ex, ey = gxy, -diff - root  # (gxy, l1 - gxx)
+    alt = np.abs(ex) + np.abs(ey) < 1e-6
+    ex = np.where(alt, diff - root, ex)  # (l1 - gyy, gxy)
+    ey = np.where(alt, gxy, ey)
+    norm = cv2.magnitude(ex, ey) + np.float32(1e-12)
+    return ex / norm, ey / norm
+
+
+def darker_on_both_sides(gray: np.ndarray, ys: np.ndarray, xs: np.ndarray, normal: np.ndarray,
+                         scale: np.ndarray, contrast: float) -> np.ndarray:
+    """The line-pixel test of Farin et al. (2004): the pixel is brighter than the surface a
+    line's half width plus a margin away on *both* sides, by ``contrast`` grey levels (a step
+    edge is darker on one side only)."""
+    h, w = gray.shape
+    n = normal[ys, xs]
+    reach = (2.5 * scale[ys, xs] + 1.5)[:, None]
+    centre = gray[ys, xs]
+    ok = np.ones(len(ys), bool)
+    for sign in (1.0, -1.0):
+        p = np.column_stack([xs, ys]) + sign * reach * n
+        u = np.clip(np.rint(p[:, 0]), 0, w - 1).astype(np.int32)
+        v = np.clip(np.rint(p[:, 1]), 0, h - 1).astype(np.int32)
+        ok &= centre - gray[v, u] >= contrast
+    return ok
+
+
+def _non_max_suppression(strength: np.ndarray, normal: np.ndarray, ys: np.ndarray,
+                         xs: np.ndarray) -> np.ndarray:
+    """The candidate pixels (ys, xs) whose strength is a maximum across the ridge (the normal
+    quantised to 4 ways), as a mask."""
+    h, w = strength.shape
+    n = normal[ys, xs]
+    angle = np.mod(np.arctan2(n[:, 1], n[:, 0]), np.pi)
+    sector = np.round(angle / (np.pi / 4)).astype(np.int64) % 4
+    steps = np.array([(0, 1), (1, 1), (1, 0), (1, -1)])  # (dy, dx) across the ridge
+    dy, dx = steps[sector, 0], steps[sector, 1]
+    s = strength[ys, xs]
+    ahead = strength[np.clip(ys + dy, 0, h - 1), np.clip(xs + dx, 0, w - 1)]
+    behind = strength[np.clip(ys - dy, 0, h - 1), np.clip(xs - dx, 0, w - 1)]
+    keep = np.zeros((h, w), bool)
+    keep[ys, xs] = (s >= ahead) & (s >= behind)
+    return keep
+
+
+def line_evidence(image: np.ndarray, court: Court | None = None,
+                  side_contrast: float | None = None, surface_rank: int = 0,
+                  ridge: tuple | None = None) -> LineEvidence:
+    """Line pixels of a frame: ridge strength, thinned line pixels within the playing surface
+    (:func:`surface_mask` of ``surface_rank``), their distance transform and normals (at
+    candidate pixels only). ``side_contrast`` (default :data:`SIDE_CONTRAST`) turns on the
+    two-sided test of :func:`darker_on_both_sides`; ``ridge``: the frame's :func:`frame_ridge`
+    when already computed (for another surface)."""
+    side_contrast = SIDE_CONTRAST if side_contrast is None else side_contrast
+    gray = to_gray(image)
+    field_mask = surface_mask(image, court, surface_rank)
+    strength, which, hessians = ridge or frame_ridge(image)
+    inside = strength[field_mask][::7]  # a robust spread needs no more than a sample
+    if inside.size:
+        med = float(np.median(inside))
+        mad = float(np.median(np.abs(inside - med))) + 1e-6
+        threshold = max(RIDGE_MIN, med + RIDGE_K * 1.4826 * mad)
+    else:
+        threshold = math.inf
+    candidates = (strength > threshold) & field_mask
+    # normals only where a line pixel may be: computing them everywhere costs more than the ridge
+    ys, xs = mask_nonzero(candidates)
+    normal = _normals_at(which, hessians, ys, xs, gray.shape)
+    pixels = _non_max_suppression(strength, normal, ys, xs)
+    # a grey frame's lines can be as faint as its shade's edges (VNL): no two-sided test there
+    colour = not (image.ndim == 2 or is_grey(image))
+    smooth = smooth_luminance(image, gray) if colour or side_contrast is not None else None
+    if side_contrast is not None:
+        ys, xs = mask_nonzero(pixels)
+        scale = np.asarray(RIDGE_SCALES, np.float32)[which]
+        pixels[ys, xs] = darker_on_both_sides(smooth, ys, xs, normal, scale, side_contrast)
+    # the frame's own border (and black bars) ring the blur: no court line there
+    b = BORDER_PX
+    pixels[:b] = pixels[-b:] = False
+    pixels[:, :b] = pixels[:, -b:] = False
+    distance = cv2.distanceTransform((~pixels).astype(np.uint8), cv2.DIST_L2, 3)
+    return LineEvidence(strength, pixels, field_mask, distance, normal,
+                        smooth if colour else None)

@@ -1,0 +1,310 @@
+"""Automatic calibration of one frame: court lines, the court model fitted to them, the
+off-plane reference point, and Chen's five-point solve over all the points found.
+
+``calibrate_image`` runs, in order: line pixels and lines (:mod:`fivepoint_sports.detect`) on
+the playing surface of the frame's most common colour (when that gives no court, of the next
+colours), the court model's registration and its sub-pixel refinement against the line pixels
+(:mod:`fivepoint_sports.register`; when no surface fits, the first is looked at again:
+:data:`MAX_LOOKS`), the keypoints the image confirms, the off-plane points measured where the
+ground calibration predicts them (:mod:`fivepoint_sports.detect.references`), and, when one is
+found, the five-point solve and a joint refinement over the line samples and the points. Its
+result says how it went (``status``) and which method gave the camera (``method``).
+"""
+
+from __future__ import annotations
+
+import time
+from typing import Any
+
+import cv2
+import numpy as np
+
+from ..camera import Camera, resized_pixels
+from ..courts.model import Court
+from ..detect.ellipses import ImageEllipse, detect_ellipses
+from ..detect.lines import LOOKS, ImageLine, detect_lines
+from ..detect.references import fit_features, measure_reference_points, smoothed_gray
+from ..detect.ridge import LineEvidence, frame_ridge, line_evidence
+from ..detect.vanishing import court_families
+from ..errors import DegenerateConfigurationError
+from ..register.matching import LineMatches, match_samples, ridge_floor
+from ..register.model import ModelLines, circle_chords, model_lines
+from ..register.search import Registration, canonical_camera, register_court
+from ..solve.covariance import line_sample_variance
+from ..solve.from_points import calibrate_points
+from ..solve.refine import refine_point_to_line
+from .line_fit import confirmed_keypoints, line_fit_std, residual_rms
+from .result import FrameResult
+from .working_size import frame_principal_point, to_frame_pixels, to_working_size, working_scale
+
+#: playing-surface colours tried, most common first (``surface_mask``'s rank): when the first
+#: gives no court fit, the next ones are, and the fit with the highest matched fraction is
+#: kept. Before the badminton side camera's court, the hall floor in front of it, a dark grey
+#: and the court's green (whose mask misses the court's shadowed half) come; the 4th colour,
+#: the court's surround, gave every right fit (matched 0.86-0.90; wrong fits 0.35-0.65)
+SURFACE_CANDIDATES = 4
+#: a fit is trusted when at least this share of the model samples in view found a line pixel
+#: (when set, before the search's prescreen: WC14 and its three stability variants, 273 fits:
+#: right 0.58-0.99, wrong 0.50-0.53; VNL: right 0.655 or more, eight wrong 0.565-0.611, of
+#: which the prescreen later put most right; renders: right 0.86-0.97),
+MIN_MATCHED_FRACTION = 0.55
+#: and at least this many did
+MIN_MATCHED = 40
+#: line detections tried before a frame is given up: when no surface fits with the first, the
+#: most common surface is looked at again with the pixel grid scanned in another order
+#: (:data:`detect.lines.LOOKS`; the detector's random draw can lose a court line among clutter).
+#: On the 560 frames of WC14 and its seven perturbed versions, the first look left 19 unfitted,
+#: 8 of them frame 172; the other three looks fit the other 11 (IoU_part 0.85-0.99). On four
+#: versions not used to choose them (JPEG q80, noise 2, blur 1 px, gamma 0.9) they fit 10 more
+#: frames, IoU_part mean 91.2 -> 94.2 %, one of them wrongly (172 under gamma, matched 0.60, a
+#: camera 1.3 m above the pitch; the right fits they gave matched 0.58-0.99). All these frames
+#: pass the gate below.
+MAX_LOOKS = 4
+#: ... if the first look's lines hold at least this share of the surface's line pixels: the
+#: frames the other looks fitted hold 0.20-0.37, WC14's own frames 0.14 or more (median 0.35);
+#: crops of WC14's crowd 0.01-0.60, those of 27 000 line pixels or more (600-800 ms with the
+#: looks) 0.01-0.12
+MIN_LINE_SHARE = 0.13
+#: ellipses a frame's registration may use: the second is looked for only when the first fits
+#: no court (WC14's 172, the centre circle without the halfway line beside the penalty arc: 69
+#: -> 70 of 70 frames, IoU_part 94.5 -> 95.9 %; using both always cost 50 ms a frame and moved
+#: a frame that fitted, 185, 0.990 -> 0.972)
+MAX_ELLIPSES = 2
+
+#: candidates scoring within this share of the best are told apart by the court's objects
+CLOSE_SCORE = 0.75
+#: the error (px, each coordinate) of a measured off-plane point, which weighs it against the
+#: line samples in the joint refinement. Measured on WC14: the 39 goal-post tops found in its
+#: goal frames lie an RMS 2.4 px (2.7 across a post, 2.1 along it) from where the lines-only
+#: cameras put them (their own error included); and with one post of a goal in the joint fit,
+#: the other is predicted best (RMS across the post 2.4 px, against 2.7 with no post and 2.8
+#: with the post pinned) at about the weight this gives
+POINT_ERROR_PX = 2.5
+#: a joint camera must reproject each off-plane point within this distance (px): a point with
+#: POINT_ERROR_PX in each coordinate lies within it 86 % of the time before the joint fit draws
+#: the camera to it; a post found on the board behind it (6-9 px off on WC14) does not ...
+MAX_POINT_RESIDUAL_PX = 2.0 * POINT_ERROR_PX
+#: ... and the line samples within this factor of the lines-only camera's RMS
+LINE_RMS_SLACK = 1.5
+
+
+def _check_image(image: Any) -> np.ndarray:
+    if not isinstance(image, np.ndarray) or image.dtype != np.uint8 or image.ndim not in (2, 3) \
+            or (image.ndim == 3 and image.shape[2] != 3) or min(image.shape[:2]) < 32:
+        raise ValueError("`image` must be an 8-bit BGR (H, W, 3) or grey (H, W) array of at "
+                         f"least 32 x 32 pixels, got {getattr(image, 'shape', type(image))}")
+    return image
+
+
+def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None, *,
+                    model: ModelLines | None = None, find_reference: bool = True,
+                    keep_debug: bool = False) -> FrameResult:
+    """Calibrate one frame against ``court``.
+
+    Parameters
+    ----------
+    image : (H, W, 3) BGR or (H, W) uint8 array
+    court : Court
+    principal_point : (2,) array_like, optional
+        Defaults to the image centre.
+    model : ModelLines, optional
+        ``model_lines(court)``, to reuse across frames.
+    find_reference : bool
+        Look for the court's off-plane reference points (default).
+    keep_debug : bool
+        Keep the intermediate evidence in ``result.debug`` (for drawing).
+
+    A frame much smaller or larger than :data:`WORKING_SIZE` is calibrated resized to it
+    (:func:`working_scale`); the result (camera, points, RMS) is in the frame's own pixels.
+    Never raises for an image it cannot calibrate: ``status`` says why.
+    """
+    image = _check_image(image)
+    t0 = time.perf_counter()
+    pp = frame_principal_point(image.shape, principal_point)
+    scale = working_scale(image.shape)
+    try:
+        if scale != 1.0:
+            image, pp = to_working_size(image, scale), resized_pixels(pp, scale)
+        result = _calibrate(image, court, pp, model, find_reference, keep_debug)
+    except (cv2.error, np.linalg.LinAlgError, FloatingPointError) as exc:
+        # a numerical dead end in some corner of the search is a failed frame, not a crash
+        result = FrameResult("error", debug={"error": f"{type(exc).__name__}: {exc}"})
+    if scale != 1.0:
+        to_frame_pixels(result, scale, keep_debug)
+    result.time_s = time.perf_counter() - t0
+    return result
+
+
+def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLines | None,
+               find_reference: bool, keep_debug: bool) -> FrameResult:
+    model = model or model_lines(court)
+    ridge = frame_ridge(image)  # the same for every surface
+    first_evidence = line_evidence(image, court, ridge=ridge)
+    first_lines = detect_lines(first_evidence)
+    result = _calibrate_surface(image, first_evidence, court, pp, model, find_reference,
+                                keep_debug, lines=first_lines)
+    if not result.ok:
+        # the most common smooth colour need not be the court's (a hall floor in front of a side
+        # camera): the next ones, and the fit that the image confirms best
+        fits = []
+        for rank in range(1, SURFACE_CANDIDATES):
+            evidence = line_evidence(image, court, surface_rank=rank, ridge=ridge)
+            if not evidence.field.any():
+                break  # no further surface colour
+            fit = _calibrate_surface(image, evidence, court, pp, model, find_reference,
+                                     keep_debug)
+            if fit.ok:
+                fits.append(fit)
+        if fits:
+            result = max(fits, key=lambda fit: fit.matched_fraction)
+    # another look at a court whose line was lost, not at texture (a crowd, a close-up), whose
+    # line pixels the lines hardly explain
+    share = sum(ln.support for ln in first_lines) / max(int(first_evidence.pixels.sum()), 1)
+    looks = min(MAX_LOOKS, len(LOOKS)) if result.status == "no_fit" and \
+        share >= MIN_LINE_SHARE else 1
+    for look in range(1, looks):
+        fit = _calibrate_surface(image, first_evidence, court, pp, model, find_reference,
+                                 keep_debug, look)
+        if fit.ok:
+            result = fit
+            break
+    return result
+
+
+def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, pp: np.ndarray,
+                       model: ModelLines, find_reference: bool, keep_debug: bool, look: int = 0,
+                       lines: list[ImageLine] | None = None) -> FrameResult:
+    """:func:`calibrate_image` on the line evidence of one playing-surface colour, with the
+    lines :func:`detect_lines` finds with ``look`` (``lines``, when already found)."""
+    h, w = image.shape[:2]
+    debug: dict[str, Any] = {"evidence": evidence, "look": look} if keep_debug else {}
+
+    def done(result: FrameResult) -> FrameResult:
+        result.debug = debug
+        return result
+
+    if evidence.pixels.sum() < 50:
+        return done(FrameResult("no_court"))
+    lines = detect_lines(evidence, look=look) if lines is None else lines
+    families = court_families(lines, evidence, image)
+    if keep_debug:
+        debug["lines"] = lines
+    circles = bool(circle_chords(court, model))
+    ellipses = detect_ellipses(evidence, lines, 1) if circles else []
+    if keep_debug:
+        debug["ellipses"] = ellipses
+    if not families[0] or (not families[1] and not ellipses):
+        # one direction of lines alone fixes no court, unless with a circle
+        return done(FrameResult("no_court" if len(lines) < 3 else "no_fit"))
+    gray = smoothed_gray(image)
+    reg, fraction = _registered(evidence, families, court, pp, model, ellipses, gray)
+    if reg is None and ellipses and MAX_ELLIPSES > 1:
+        # the first circle may show without the line it needs (the centre circle without the
+        # halfway line): the next ones too (a penalty arc on the penalty area's front)
+        more = detect_ellipses(evidence, lines, MAX_ELLIPSES, found=ellipses)
+        if len(more) > len(ellipses):
+            ellipses = more
+            if keep_debug:
+                debug["ellipses"] = ellipses
+            reg, fraction = _registered(evidence, families, court, pp, model, ellipses, gray)
+    if reg is None:
+        return done(FrameResult("no_fit", matched_fraction=fraction))
+    camera = reg.camera
+    floor = ridge_floor(evidence)
+    matches = match_samples(camera, evidence, model, 3.0, floor)
+    keypoints = confirmed_keypoints(camera, matches, court, (w, h))
+    refs: dict[str, tuple[float, float]] = {}
+    method = "homography"
+    if find_reference:
+        refs = measure_reference_points(image, evidence, camera, court, gray)
+    if refs:
+        try:
+            joint = _five_point_joint(camera, keypoints, refs, matches, court, pp)
+        except (DegenerateConfigurationError, ValueError, np.linalg.LinAlgError):
+            joint = None
+        joint_matches = None if joint is None else _agrees(joint, camera, matches, refs,
+                                                            evidence, model, court, floor)
+        if joint_matches is not None:
+            camera, method, matches = joint, "five_point", joint_matches
+        else:
+            refs = {}
+    if keep_debug:
+        debug["matches"] = matches
+    return done(FrameResult("ok", camera, method, keypoints, refs, residual_rms(camera, matches),
+                            fraction, std=line_fit_std(camera, matches)))
+
+
+def _registered(evidence: LineEvidence, families: tuple[list[ImageLine], list[ImageLine]],
+                court: Court, pp: np.ndarray, model: ModelLines, ellipses: list[ImageEllipse],
+                gray: np.ndarray) -> tuple[Registration | None, float]:
+    """The best registration (:func:`register_court`, then :func:`_confirmed_by_objects`) and
+    its matched fraction; None if it matches too little of the court in view."""
+    candidates = register_court(evidence, families, court, pp, model, ellipses=ellipses)
+    if not candidates:
+        return None, 0.0
+    reg = _confirmed_by_objects(candidates, gray, court) if court.objects else candidates[0]
+    matched = len(reg.matches.world)
+    fraction = matched / max(reg.matches.in_view, 1)
+    if matched < MIN_MATCHED or fraction < MIN_MATCHED_FRACTION:
+        return None, fraction
+    return reg, fraction
+
+
+def _confirmed_by_objects(candidates: list[Registration], gray: np.ndarray,
+                          court: Court) -> Registration:
+    """Among cameras that explain the lines almost equally well (within
+    :data:`CLOSE_SCORE`), the one whose predicted goals, posts, nets or boards the image
+    shows: a court's lines alone can fit two ways in a narrow view, its objects cannot."""
+    best = candidates[0]
+    close = [c for c in candidates if c.score >= CLOSE_SCORE * best.score]
+    if len(close) < 2:
+        return best
+    support = [sum(f.support for f in fit_features(gray, c.camera, court)) for c in close]
+    return close[int(np.argmax(support))] if max(support) > 0 else best
+
+
+def _agrees(joint: Camera, lines_only: Camera, lines_matches: LineMatches,
+            refs: dict[str, tuple[float, float]], evidence: Any, model: ModelLines, court: Court,
+            floor: float) -> LineMatches | None:
+    """The joint camera's line matches if it explains both the off-plane points and the lines:
+    every point within :data:`MAX_POINT_RESIDUAL_PX` and the line samples about as well as the
+    lines-only camera did (with ``lines_matches``); else None (a point measured on the
+    wrong edge would pull the camera off the lines)."""
+    before = residual_rms(lines_only, lines_matches)
+    after_matches = match_samples(joint, evidence, model, 3.0, floor)
+    after = residual_rms(joint, after_matches)
+    points = joint.project(court.keypoint_array(list(refs)))
+    worst = float(np.max(np.linalg.norm(points - np.array(list(refs.values())), axis=1)))
+    ok = (worst <= MAX_POINT_RESIDUAL_PX and after <= LINE_RMS_SLACK * before + 0.1
+          and len(after_matches.world) >= 0.9 * len(lines_matches.world))
+    return after_matches if ok else None
+
+
+def _five_point_joint(camera: Camera, keypoints: dict[str, tuple[float, float]],
+                      refs: dict[str, tuple[float, float]], matches: LineMatches, court: Court,
+                      pp: np.ndarray) -> Camera:
+    """Chen's five-point solve over the confirmed keypoints and the measured off-plane points,
+    then one refinement over the line samples and those points together."""
+    names = list(keypoints) + list(refs)
+    image_pts = {**keypoints, **refs}
+    result = calibrate_points({n: image_pts[n] for n in names}, court.keypoints, pp,
+                              methods=("five_point",))
+    cam = canonical_camera(result.camera, court)
+    ref_world = court.keypoint_array(list(refs))
+    ref_image = np.array([refs[n] for n in refs])
+    X = np.vstack([matches.world, ref_world, ref_world])
+    x = np.vstack([matches.image, ref_image, ref_image])
+    normals = np.vstack([matches.normals, np.tile([1.0, 0.0], (len(refs), 1)),
+                         np.tile([0.0, 1.0], (len(refs), 1))])
+    # the off-plane points carry what the lines cannot (the focal length of a narrow view),
+    # each weighed by its error against what one line sample's unit weight stands for (errors
+    # shared along a line make that far more than a sample's own noise)
+    per_sample = line_sample_variance(camera, matches.world, matches.image, matches.normals,
+                                      matches.line_index)
+    if per_sample is None:  # (a registration has MIN_MATCHED samples: not seen)
+        raise DegenerateConfigurationError("too few line samples to weigh the points against")
+    w_point = per_sample / POINT_ERROR_PX ** 2
+    weights = np.concatenate([np.ones(len(matches.world)), np.full(2 * len(refs), w_point)])
+    # a measured point is no outlier to be down-weighted like a stray line sample
+    huber = np.concatenate([np.full(len(matches.world), 1.5), np.full(2 * len(refs), 20.0)])
+    return refine_point_to_line(cam, X, x, normals, weights=weights, huber_px=huber)

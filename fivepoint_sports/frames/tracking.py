@@ -1,0 +1,190 @@
+"""Frame-to-frame tracking of a broadcast camera.
+
+After a calibrated frame, the next is solved from the previous camera: the court's lines are
+projected, the image is searched along their normals for the line's bright ridge (a 1-D profile
+test, no full-frame detector), and the camera is refined on those point-to-line distances. A shot
+cut (the picture changes at once) or a lost track (too few lines found) sends the next frame back
+to the cold detector. A broadcast main camera stands still and only pans, tilts and zooms: once
+a shot's cameras agree on the position, it is fixed at their median and each frame refines only
+the rotation and the focal length, which removes the depth-focal trade-off from every frame.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import cv2
+import numpy as np
+
+from ..camera import Camera, resized_pixels
+from ..courts.model import Court
+from ..errors import DegenerateConfigurationError
+from ..register.matching import LineMatches, across, profile_peaks, project_samples
+from ..register.model import ModelLines, model_lines
+from ..solve.refine import refine_point_to_line
+from .cold import calibrate_image
+from .line_fit import confirmed_keypoints, line_fit_std, residual_rms
+from .result import FrameResult
+from .working_size import frame_principal_point, to_frame_pixels, to_working_size, working_scale
+
+#: searches (px) of the tracking refinement, wide to narrow
+TRACK_SCHEDULE = (10.0, 5.0, 3.0)
+#: a profile's ridge must stand this many grey levels above its sides
+MIN_PROFILE_CONTRAST = 6.0
+#: a track is lost when fewer than this share of the samples in view find their line
+MIN_TRACK_FRACTION = 0.4
+#: a cut: the mean absolute difference of two small grey thumbnails above this (grey levels)
+CUT_THRESHOLD = 16.0
+#: every this many tracked frames the detector looks again: a track started on a wrong fit, or
+#: carried over a cut too alike to see, is replaced by a fresh detection that explains the lines
+#: better
+RECHECK_EVERY = 25
+#: frames of a shot that must agree before the position is fixed, and how well (m, relative to
+#: the distance to the court centre)
+FIX_AFTER_FRAMES = 15
+FIX_SPREAD = 0.01
+
+
+def _thumbnail(gray: np.ndarray) -> np.ndarray:
+    return cv2.resize(gray, (64, 36), interpolation=cv2.INTER_AREA).astype(np.float32)
+
+
+def is_cut(previous: np.ndarray | None, current: np.ndarray) -> bool:
+    """A shot cut between two thumbnails (the picture changes at once)."""
+    return previous is None or float(np.mean(np.abs(previous - current))) > CUT_THRESHOLD
+
+
+def match_profiles(camera: Camera, gray: np.ndarray, model: ModelLines, search_px: float,
+                   ) -> LineMatches:
+    """Model samples projected with ``camera``, each matched to the brightest thin ridge along
+    its normal within ``search_px``: the grey profile's response ``g(o) - (g(o - 3) + g(o + 3))
+    / 2``, so that no full-frame detector is needed."""
+    inner = int(math.ceil(search_px))
+    idx, uv, normal = project_samples(camera, model, gray.shape, inner + 3)
+    prof = across(gray, uv, normal, inner + 3)
+    response = prof[:, 3:-3] - 0.5 * (prof[:, :-6] + prof[:, 6:])  # offsets -inner..inner
+    offset, peak, interior = profile_peaks(response)
+    ok = interior & (peak >= MIN_PROFILE_CONTRAST)
+    found = uv + offset[:, None] * normal
+    return LineMatches(model.samples[idx[ok]], found[ok], normal[ok], model.line_index[idx[ok]],
+                       int(len(idx)))
+
+
+def track_frame(camera: Camera, gray: np.ndarray, model: ModelLines,
+                fixed_centre: np.ndarray | None = None) -> tuple[Camera, LineMatches]:
+    """The camera of this frame from the previous one: match, refine, narrow the search."""
+    matches = match_profiles(camera, gray, model, TRACK_SCHEDULE[0])
+    for search in TRACK_SCHEDULE:
+        matches = match_profiles(camera, gray, model, search)
+        if len(matches.world) < 12:
+            break
+        start = camera if fixed_centre is None else Camera(
+            camera.focal_px, camera.R, fixed_centre, camera.principal_point)
+        camera = refine_point_to_line(start, matches.world, matches.image, matches.normals,
+                                      huber_px=1.5, max_iterations=6,
+                                      fix_centre=fixed_centre is not None)
+    return camera, match_profiles(camera, gray, model, TRACK_SCHEDULE[-1])
+
+
+@dataclass
+class Tracker:
+    """Calibrates the frames of one clip in order, tracking between cold detections.
+
+    ``step(image)`` returns the frame's :class:`FrameResult`; its ``method`` says how:
+    ``five_point`` / ``homography`` (cold), ``tracked`` or ``tracked_fixed`` (the shot's fixed
+    position). ``shot`` counts the cuts seen.
+    """
+
+    court: Court
+    principal_point: np.ndarray | None = None
+    fix_position: bool = True
+    model: ModelLines | None = None
+    shot: int = 0
+    _camera: Camera | None = field(default=None, repr=False)
+    _thumb: np.ndarray | None = field(default=None, repr=False)
+    _centres: list[np.ndarray] = field(default_factory=list, repr=False)
+    _fixed: np.ndarray | None = field(default=None, repr=False)
+    _since_check: int = field(default=0, repr=False)
+    _pp: np.ndarray | None = field(default=None, repr=False)  # at the working size
+
+    def __post_init__(self) -> None:
+        self.model = self.model or model_lines(self.court)
+
+    def step(self, image: np.ndarray) -> FrameResult:
+        t0 = time.perf_counter()
+        # tracked at the size the cold detector works at (its search distances are pixels)
+        scale = working_scale(image.shape)
+        # the frame's centre, mapped to the working size, maps back to itself
+        self._pp = resized_pixels(frame_principal_point(image.shape, self.principal_point), scale)
+        if scale != 1.0:
+            image = to_working_size(image, scale)
+        gray = image if image.ndim == 2 else cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
+        gray = gray.astype(np.float32)
+        thumb = _thumbnail(gray)
+        cut = is_cut(self._thumb, thumb)
+        self._thumb = thumb
+        if cut and self._thumb is not None:
+            self.shot += 1 if self._camera is not None else 0
+            self._reset()
+        result = None
+        if self._camera is not None:
+            result = self._track(gray, image.shape[1], image.shape[0])
+            self._since_check += 1
+            if result is not None and self._since_check >= RECHECK_EVERY:
+                result = self._recheck(image, result)
+        if result is None:
+            self._reset()
+            result = self._cold(image)
+        if scale != 1.0:
+            to_frame_pixels(result, scale)
+        result.time_s = time.perf_counter() - t0
+        return result
+
+    def _cold(self, image: np.ndarray) -> FrameResult:
+        result = calibrate_image(image, self.court, self._pp, model=self.model)
+        self._since_check = 0
+        if result.ok:
+            self._camera = result.camera
+            self._centres = [result.camera.centre]
+        return result
+
+    def _recheck(self, image: np.ndarray, tracked: FrameResult) -> FrameResult:
+        """Detect afresh; keep the track unless the detection explains the lines clearly better
+        (then the track restarts from it)."""
+        cold = calibrate_image(image, self.court, self._pp, model=self.model)
+        self._since_check = 0
+        if cold.ok and cold.matched_fraction > tracked.matched_fraction + 0.1:
+            self._reset()
+            self._camera, self._centres = cold.camera, [cold.camera.centre]
+            return cold
+        return tracked
+
+    def _reset(self) -> None:
+        self._camera, self._centres, self._fixed = None, [], None
+
+    def _track(self, gray: np.ndarray, w: int, h: int) -> FrameResult | None:
+        try:
+            cam, matches = track_frame(self._camera, gray, self.model, self._fixed)
+        except (DegenerateConfigurationError, ValueError, np.linalg.LinAlgError, cv2.error):
+            return None
+        fraction = len(matches.world) / max(matches.in_view, 1)
+        if len(matches.world) < 30 or fraction < MIN_TRACK_FRACTION:
+            return None
+        self._camera = cam
+        method = "tracked" if self._fixed is None else "tracked_fixed"
+        if self.fix_position and self._fixed is None:
+            self._centres.append(cam.centre)
+            if len(self._centres) >= FIX_AFTER_FRAMES:
+                C = np.array(self._centres[-FIX_AFTER_FRAMES:])
+                centre = np.median(C, axis=0)
+                spread = float(np.max(np.linalg.norm(C - centre, axis=1)))
+                if spread <= FIX_SPREAD * max(np.linalg.norm(centre), 1.0):
+                    self._fixed = centre
+        rms = residual_rms(cam, matches)
+        keypoints = confirmed_keypoints(cam, matches, self.court, (w, h))
+        # a fixed centre is itself an estimate: the error bars are those of the frame's own
+        # fit, the centre free
+        return FrameResult("ok", cam, method, keypoints, {}, rms, fraction,
+                           std=line_fit_std(cam, matches))

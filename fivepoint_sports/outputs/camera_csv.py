@@ -1,0 +1,185 @@
+"""Per-frame camera CSV (CONVENTIONS.md): fixed base columns, room for more, flushed per row."""
+
+from __future__ import annotations
+
+import csv
+import math
+import os
+import time
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from types import TracebackType
+from typing import IO, Any
+
+import numpy as np
+
+from ..camera import Camera
+from ..solve.covariance import STD_NAMES
+
+#: the fixed columns, in this order; more may follow
+CSV_COLUMNS = (
+    "source", "frame", "time_s", "status", "focal_px", "cx", "cy", "cam_x", "cam_y", "cam_z",
+    "pan_deg", "tilt_deg", "roll_deg", "reproj_rms_px", "n_points",
+    "h11", "h12", "h13", "h21", "h22", "h23", "h31", "h32", "h33",
+)
+
+# -- rows as plain data ----------------------------------------------------------------------------
+#: the CSV's columns of the standard deviations (FrameResult.std): focal (px), centre (m),
+#: pan, tilt and roll (deg)
+STD_COLUMNS = tuple(f"std_{name}" for name in STD_NAMES)
+
+
+def _fmt(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, (float, np.floating)):
+        return "" if not math.isfinite(value) else repr(float(value))
+    return str(value)
+
+
+def camera_fields(camera: Camera) -> dict[str, float]:
+    """The numeric CSV fields of a camera; the homography is normalised to h33 = 1 where it can
+    be (else to unit norm), signed so that visible ground points have w > 0."""
+    pan, tilt, roll = camera.angles_deg
+    H = camera.homography
+    if abs(H[2, 2]) > 1e-12 and H[2, 2] > 0:
+        H = H / H[2, 2]
+    fields = {"focal_px": camera.focal_px, "cx": camera.principal_point[0],
+              "cy": camera.principal_point[1], "cam_x": camera.centre[0],
+              "cam_y": camera.centre[1], "cam_z": camera.centre[2], "pan_deg": pan,
+              "tilt_deg": tilt, "roll_deg": roll}
+    fields.update({f"h{r + 1}{c + 1}": H[r, c] for r in range(3) for c in range(3)})
+    return fields
+
+
+def camera_from_row(row: Mapping[str, str]) -> Camera | None:
+    """The camera of a CSV row (None where ``status`` is not ``ok``)."""
+    if row.get("status") != "ok":
+        return None
+    f = float(row["focal_px"])
+    return Camera.from_angles(float(row["pan_deg"]), float(row["tilt_deg"]),
+                              float(row["roll_deg"]),
+                              [float(row["cam_x"]), float(row["cam_y"]), float(row["cam_z"])],
+                              f, [float(row["cx"]), float(row["cy"])])
+
+
+class CameraCsvWriter:
+    """Write one row per frame, flushed to the operating system as each row is done, so that
+    an interrupted or killed run leaves a valid CSV of every frame written (and synced to disk
+    at least once a second and on closing, against a machine going down).
+
+    Use as a context manager::
+
+        with CameraCsvWriter("cameras.csv", extra_columns=["method"]) as out:
+            out.write(source="clip.mp4", frame=0, time_s=0.0, camera=cam, n_points=9,
+                      reproj_rms_px=0.4, method="five_point")
+            out.write(source="bad.jpg", frame=0, status="unreadable")
+    """
+
+    def __init__(self, path: str | Path, extra_columns: Iterable[str] = (),
+                 append: bool = False) -> None:
+        self.path = Path(path)
+        self.columns = list(CSV_COLUMNS) + [c for c in extra_columns if c not in CSV_COLUMNS]
+        self._append = append and self.path.exists() and self.path.stat().st_size > 0
+        self._file: IO[str] | None = None
+        self._writer: Any = None
+        self._synced = 0.0
+
+    def __enter__(self) -> CameraCsvWriter:
+        if self._append:
+            header = _header(self.path)  # judged before the file is touched
+            if header is None:  # killed while writing our header: start the file afresh
+                self._append = False
+            else:
+                _drop_partial_last_line(self.path)
+                self.columns = header  # go on with the file's own columns
+        self._file = open(self.path, "a" if self._append else "w", newline="")  # noqa: SIM115
+        self._writer = csv.DictWriter(self._file, fieldnames=self.columns, extrasaction="ignore")
+        if not self._append:
+            self._writer.writeheader()
+            self._flush()
+        return self
+
+    def write(self, *, source: str, frame: int, time_s: float | None = None,
+              status: str = "ok", camera: Camera | None = None, **extra: Any) -> None:
+        """One row; ``camera`` fills the numeric fields when ``status`` is ``ok``."""
+        if self._writer is None:
+            raise RuntimeError("use CameraCsvWriter as a context manager")
+        row: dict[str, Any] = {"source": source, "frame": frame, "time_s": time_s,
+                               "status": status}
+        if status == "ok" and camera is not None:
+            row.update(camera_fields(camera))
+        else:
+            extra = {k: v for k, v in extra.items() if k not in CSV_COLUMNS}
+        row.update(extra)
+        self._writer.writerow({k: _fmt(v) for k, v in row.items()})
+        self._flush()
+
+    def _flush(self, sync: bool = False) -> None:
+        assert self._file is not None
+        self._file.flush()
+        now = time.monotonic()
+        if sync or now - self._synced >= 1.0:
+            os.fsync(self._file.fileno())
+            self._synced = now
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        if self._file is not None:
+            self._flush(sync=True)
+            self._file.close()
+            self._file = None
+
+
+def _drop_partial_last_line(path: Path) -> None:
+    """A run killed while writing may leave half a row: cut it, so that appending goes on from
+    the last whole one."""
+    with open(path, "rb+") as fh:
+        data = fh.read()
+        if data and not data.endswith(b"\n"):
+            fh.truncate(data.rfind(b"\n") + 1)
+
+
+def _header(path: Path) -> list[str] | None:
+    """The columns of a camera CSV to append to, or None where its header line was cut short
+    (a run killed while writing it); a ValueError for any other file."""
+    with open(path, "rb") as fh:
+        first = fh.readline()
+    try:
+        text = first.decode("utf-8-sig")
+    except UnicodeDecodeError:
+        raise ValueError(f"{path}: not a camera CSV (not UTF-8 text)") from None
+    if not text.endswith("\n"):
+        if ",".join(CSV_COLUMNS).startswith(text):
+            return None
+        raise ValueError(f"{path}: not a camera CSV: its first line is cut short")
+    header = next(csv.reader([text]), [])
+    missing = missing_columns(header)
+    if missing:
+        raise ValueError(f"{path}: {missing}")
+    return header
+
+
+def missing_columns(header: Iterable[str]) -> str:
+    """Why ``header`` is not a camera CSV's (the CONVENTIONS.md columns it lacks), or ``""``."""
+    have = set(header)
+    missing = [c for c in CSV_COLUMNS if c not in have]
+    if not missing:
+        return ""
+    return ("not a camera CSV: its header has no " + ", ".join(missing[:4])
+            + (f" (and {len(missing) - 4} more)" if len(missing) > 4 else ""))
+
+
+def read_camera_csv(path: str | Path) -> list[dict[str, str]]:
+    """All rows of a camera CSV as dicts of strings (none for an empty file); a ValueError
+    naming the file if it is not one: a header without one of :data:`CSV_COLUMNS`, bytes that
+    are not UTF-8, a field the csv module refuses."""
+    try:
+        with open(path, newline="", encoding="utf-8-sig") as fh:
+            reader = csv.DictReader(fh)
+            missing = "" if reader.fieldnames is None else missing_columns(reader.fieldnames)
+            if missing:
+                raise ValueError(missing)
+            return list(reader)
+    except (ValueError, csv.Error) as exc:  # UnicodeDecodeError is a ValueError
+        raise ValueError(f"{path}: {exc}") from None

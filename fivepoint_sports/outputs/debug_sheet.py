@@ -1,0 +1,112 @@
+"""Debug sheets: pictures of what the calibration saw (line pixels, lines, the fitted court,
+the points), to see why a frame failed.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import cv2
+import numpy as np
+
+from ..batch.sources import Frame
+from ..camera import Camera, resized_points
+from ..courts.model import Court
+from ..frames.result import FrameResult
+from ..frames.working_size import to_working_size
+
+FAMILY_COLOURS = ((0, 0, 255), (255, 128, 0), (0, 220, 255))  # BGR: red, blue, yellow
+
+
+def draw_court(image: np.ndarray, camera: Camera, court: Court, colour: tuple = (0, 255, 0),
+               thickness: int = 1, step: float = 0.25) -> np.ndarray:
+    """The court's lines and reference objects drawn back with ``camera`` (in place; returned)."""
+    h, w = image.shape[:2]
+    polys = court.polylines(step)
+    for obj in court.objects:
+        for base, top, _ in obj.cylinders:
+            polys.append(np.linspace(base, top, 20))
+        for quad in obj.quads:
+            q = np.asarray(quad, float)
+            polys.append(np.vstack([np.linspace(q[i], q[(i + 1) % 4], 20) for i in range(4)]))
+    for poly in polys:
+        uv = camera.project(poly)
+        ok = np.isfinite(uv).all(axis=1) & (np.abs(uv) < 4 * max(h, w)).all(axis=1)
+        for a, b, oa, ob in zip(uv[:-1], uv[1:], ok[:-1], ok[1:]):
+            if oa and ob:
+                cv2.line(image, (int(round(a[0])), int(round(a[1]))),
+                         (int(round(b[0])), int(round(b[1]))), colour, thickness, cv2.LINE_AA)
+    return image
+
+
+def draw_points(image: np.ndarray, points: dict[str, tuple[float, float]], colour: tuple,
+                labels: bool = True, marker: int = cv2.MARKER_CROSS) -> np.ndarray:
+    """Named pixel points with small labels (in place; returned)."""
+    for name, (u, v) in points.items():
+        p = (int(round(u)), int(round(v)))
+        cv2.drawMarker(image, p, colour, marker, 12, 2)
+        if labels:
+            cv2.putText(image, name, (p[0] + 6, p[1] - 6), cv2.FONT_HERSHEY_SIMPLEX, 0.35,
+                        colour, 1, cv2.LINE_AA)
+    return image
+
+
+def draw_debug(image: np.ndarray, result, court: Court) -> np.ndarray:
+    """A 2 x 2 sheet for a person to see why a frame did or did not calibrate: the line pixels
+    and the playing-surface mask; the lines by direction family (and the ellipses); the court
+    drawn back with the camera and the matched samples; the keypoints and reference points.
+    Drawn at the size the frame was calibrated at (``result.debug["working_scale"]``)."""
+    scale = result.debug.get("working_scale", 1.0)
+    camera, keypoints, references = result.camera, result.keypoints, result.reference_points
+    if scale != 1.0:
+        image = to_working_size(image, scale)
+        camera = None if camera is None else camera.resized(scale)
+        keypoints, references = (resized_points(p, scale) for p in (keypoints, references))
+    base = image if image.ndim == 3 else cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
+    ev = result.debug.get("evidence")
+    a = (base * 0.5).astype(np.uint8)
+    if ev is not None:
+        a[ev.field] = (base[ev.field] * 0.8).astype(np.uint8)
+        a[ev.pixels] = (255, 255, 255)
+    b = (base * 0.5).astype(np.uint8)
+    for line in result.debug.get("lines", []):
+        e = line.endpoints.astype(int)
+        colour = FAMILY_COLOURS[line.family] if line.family >= 0 else FAMILY_COLOURS[2]
+        cv2.line(b, tuple(e[0]), tuple(e[1]), colour, 2, cv2.LINE_AA)
+    for ellipse in result.debug.get("ellipses", []):
+        if ellipse.params:
+            cv2.ellipse(b, ellipse.params, (255, 0, 255), 2)
+    c = base.copy()
+    d = base.copy()
+    if camera is not None:
+        draw_court(c, camera, court, (0, 255, 0))
+        matches = result.debug.get("matches")
+        if matches is not None:
+            for p in matches.image.astype(int):
+                cv2.circle(c, tuple(p), 1, (0, 0, 255), -1)
+        draw_court(d, camera, court, (0, 160, 0))
+        draw_points(d, keypoints, (0, 255, 255))
+        draw_points(d, references, (255, 0, 255), marker=cv2.MARKER_TILTED_CROSS)
+    title = f"{result.status} {result.method} points={result.n_points}"
+    if result.camera is not None:
+        cam = result.camera
+        title += (f" f={cam.focal_px:.0f}px C=({cam.centre[0]:.1f},{cam.centre[1]:.1f},"
+                  f"{cam.centre[2]:.1f}) rms={result.reproj_rms_px or 0:.2f}px")
+    for img, label in ((a, "line pixels / surface"), (b, "lines by direction"),
+                       (c, "fitted court + matched samples"), (d, title)):
+        cv2.putText(img, label, (10, 24), cv2.FONT_HERSHEY_SIMPLEX, 0.7, (0, 0, 0), 4,
+                    cv2.LINE_AA)
+        cv2.putText(img, label, (10, 24), cv2.FONT_HERSHEY_SIMPLEX, 0.7, (255, 255, 255), 1,
+                    cv2.LINE_AA)
+    return np.vstack([np.hstack([a, b]), np.hstack([c, d])])
+
+
+def debug_picture(debug_dir: str | Path, frame: Frame, result: FrameResult,
+                  court: Court) -> Path:
+    """Write the debug sheet of a frame (``<stem>[_<frame>].jpg``) and return its path; an
+    OSError where it cannot be written (``cv2.imwrite`` only returns False)."""
+    stem = Path(frame.source).stem + (f"_{frame.index:06d}" if frame.index else "")
+    path = Path(debug_dir) / f"{stem}.jpg"
+    if not cv2.imwrite(str(path), draw_debug(frame.image, result, court)):
+        raise OSError(f"cannot write the debug picture {str(path)!r}")
+    return path

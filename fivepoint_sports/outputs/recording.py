@@ -1,0 +1,497 @@
+"""Rerun recordings (``.rrd``) of a calibration run, frame by frame (CONVENTIONS.md, "Rerun
+recording").
+
+::
+
+    with Recording("run.rrd", court) as rec:
+        for i, (t, image) in enumerate(frames):
+            rec.log_frame(index=i, time_s=t, image=image, result=calibrate_image(image, court))
+
+Timelines ``frame`` (sequence, always) and ``time`` (duration, when ``time_s`` is given); the
+entity paths are fixed by CONVENTIONS.md:
+
+``birdseye/...`` (2-D, court metres X/Y)
+    ``court`` the court lines (static); per frame Chen's construction (see
+    :func:`chen_geometry`): ``G_prime``, ``P0``, ``P1``, ``L2`` and, when an off-plane point was
+    used, ``Pe``, ``E_prime``, ``L3``; ``footprint`` the image outline on the ground.
+``image`` (2-D, pixels)
+    the frame (JPEG), ``image/keypoints`` the keypoints found (reference points in another
+    colour), ``image/court`` the court and its objects drawn back with the camera.
+``world/...`` (3-D, court metres, Z up)
+    ``court``, ``objects`` and ``reference_points`` (static); ``camera`` the camera pose
+    (``Transform3D``) and ``camera/image`` its ``Pinhole`` (and the frame, to show it in the
+    frustum).
+``plots/...``
+    ``focal_px``, ``pan_deg``, ``tilt_deg``, ``roll_deg``, ``reproj_rms_px`` (``Scalars``);
+    ``plots/std/...`` the standard deviations of a result that has them (``FrameResult.std``):
+    ``focal_px``, ``pan_deg``, ``tilt_deg``, ``roll_deg`` and the centre's ``cam_x``,
+    ``cam_y``, ``cam_z`` (m). CONVENTIONS.md does not list these; they are an addition.
+``status``
+    a text log line per frame (``ok``, ``no_fit``, ...).
+
+Per-frame entities that do not apply to a frame (no off-plane point, a failed frame) are cleared
+with ``rr.Clear`` so that the viewer does not keep showing a previous frame's values.
+
+The ``.rrd`` file is the product.  ``spawn`` (a native viewer window) and ``serve`` (a web
+viewer in the browser) are best-effort extras: they need the ``rerun`` command line tool (and,
+for ``spawn``, a display), warn and carry on when they cannot start, and only ever listen on
+127.0.0.1.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+from types import TracebackType
+from typing import Any
+from urllib.parse import quote
+
+import numpy as np
+import rerun as rr
+import rerun.blueprint as rrb
+
+from ..camera import Camera
+from ..courts.model import Court
+from ..solve.covariance import STD_NAMES
+from .construction import chen_geometry, ground_footprint, line_through
+from .viewer import grpc_url, port_open, stop_process_group, wait_for_port
+
+# -- entity paths (CONVENTIONS.md: fixed) -----------------------------------------------------
+BIRDSEYE_COURT = "birdseye/court"
+G_PRIME = "birdseye/G_prime"
+P0 = "birdseye/P0"
+P1 = "birdseye/P1"
+PE = "birdseye/Pe"
+E_PRIME = "birdseye/E_prime"
+L2 = "birdseye/L2"
+L3 = "birdseye/L3"
+FOOTPRINT = "birdseye/footprint"
+IMAGE = "image"
+IMAGE_KEYPOINTS = "image/keypoints"
+IMAGE_COURT = "image/court"
+WORLD = "world"
+WORLD_COURT = "world/court"
+WORLD_OBJECTS = "world/objects"
+WORLD_REFERENCES = "world/reference_points"
+WORLD_CAMERA = "world/camera"
+WORLD_PINHOLE = "world/camera/image"
+PLOTS = "plots"
+PLOT_NAMES = ("focal_px", "pan_deg", "tilt_deg", "roll_deg", "reproj_rms_px")
+STATUS = "status"
+
+#: entities cleared recursively (they have per-frame children)
+_RECURSIVE = {WORLD_CAMERA}
+
+# -- colours (RGB) ----------------------------------------------------------------------------
+COURT_RGB = (235, 235, 235)
+OBJECT_RGB = (255, 170, 60)
+KEYPOINT_RGB = (60, 220, 60)
+REFERENCE_RGB = (255, 60, 220)
+PROJECTED_COURT_RGB = (0, 255, 0)
+PROJECTED_OBJECT_RGB = (255, 170, 60)
+G_PRIME_RGB = (255, 60, 60)
+P0_RGB = (255, 230, 0)
+P1_RGB = (255, 140, 0)
+L2_RGB = (255, 200, 0)
+PE_RGB = (0, 220, 255)
+E_PRIME_RGB = (255, 60, 220)
+L3_RGB = (0, 200, 255)
+FOOTPRINT_RGB = (80, 255, 120)
+
+#: projected court lines are cut where they leave this many image sizes around the image
+IMAGE_CLIP = 4.0
+
+
+def object_polylines(court: Court) -> list[np.ndarray]:
+    """The court's reference objects as (K, 3) polylines: post axes (cylinders base to top),
+    quad outlines (nets, backboards; closed) and rings (rims)."""
+    out: list[np.ndarray] = []
+    for obj in court.objects:
+        for base, top, _radius in obj.cylinders:
+            out.append(np.array([base, top], dtype=float))
+        for quad in obj.quads:
+            q = np.asarray(quad, dtype=float).reshape(-1, 3)
+            out.append(np.vstack([q, q[:1]]))
+        for centre, radius in obj.rings:
+            a = np.linspace(0.0, 2 * math.pi, 49)
+            c = np.asarray(centre, dtype=float)
+            out.append(np.column_stack([c[0] + radius * np.cos(a), c[1] + radius * np.sin(a),
+                                        np.full_like(a, c[2])]))
+    return out
+
+
+def project_polylines(camera: Camera, polylines: list[np.ndarray],
+                      image_size: tuple[int, int]) -> list[np.ndarray]:
+    """Polylines (K, 3) projected to pixels, split where they go behind the camera or far
+    (:data:`IMAGE_CLIP` image sizes) outside the image; pieces of fewer than 2 points dropped."""
+    w, h = image_size
+    lim = IMAGE_CLIP * max(w, h)
+    out: list[np.ndarray] = []
+    for poly in polylines:
+        uv = camera.project(poly)
+        ok = np.isfinite(uv).all(axis=1) & (np.abs(uv - [w / 2, h / 2]) < lim).all(axis=1)
+        start = None
+        for k in range(len(uv) + 1):
+            if k < len(uv) and ok[k]:
+                if start is None:
+                    start = k
+            elif start is not None:
+                if k - start >= 2:
+                    out.append(uv[start:k])
+                start = None
+    return out
+
+
+def default_blueprint() -> rrb.Blueprint:
+    """Viewer layout: the image and the plots on the left, the bird's-eye and 3-D views on the
+    right."""
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Vertical(
+                rrb.Spatial2DView(origin=IMAGE, name="image"),
+                rrb.TimeSeriesView(origin=PLOTS, name="plots"),
+                row_shares=[3, 2],
+            ),
+            rrb.Vertical(
+                rrb.Spatial2DView(origin="birdseye", name="bird's-eye (court m)"),
+                rrb.Spatial3DView(origin=WORLD, name="world"),
+            ),
+        ),
+        collapse_panels=True,
+    )
+
+
+class Recording:
+    """A ``.rrd`` recording of a calibration run (see the module docstring for the entities).
+
+    Parameters
+    ----------
+    path : str or Path
+        The ``.rrd`` file to write (overwritten).
+    court : Court
+        The court model calibrated against.
+    application_id : str
+        Rerun application id (``fivepoint``).
+    recording_id : str, optional
+        Rerun recording id (random by default); recordings with the same application and
+        recording ids merge in the viewer.
+    spawn : bool
+        Also stream to a native viewer window: ``rerun --bind 127.0.0.1 --port spawn_port``
+        (an already running viewer on that port is reused).  Needs the ``rerun`` command and a
+        display; otherwise warns and records to the file only.  The viewer stays open after the
+        recording is closed (close its window).
+    serve : bool
+        Also stream to a web viewer: ``rerun --serve-web --bind 127.0.0.1 --port serve_port
+        --web-viewer-port web_port`` hosts a gRPC proxy and the web viewer on localhost only;
+        open ``http://127.0.0.1:<web_port>`` (:attr:`web_url`).  Needs the ``rerun`` command;
+        otherwise warns.  The server is stopped by :meth:`close` unless ``keep_server``.
+        (``rr.serve_grpc``/``rr.serve_web_viewer`` are not used: in rerun-sdk 0.41 they bind
+        every interface, 0.0.0.0, with no option to narrow it.)
+    jpeg_quality : int
+        JPEG quality of the logged frames.
+    frustum_image : bool
+        Also log each frame at ``world/camera/image`` so that the 3-D view shows it in the
+        camera frustum (doubles the image bytes in the file).
+    footprint_depth_m : float, optional
+        The footprint is cut at this camera depth (m); default the camera's distance to the
+        court centre plus twice the court length.
+    line_step_m : float
+        Sampling step of curved court lines (m).
+    blueprint : bool
+        Store a default viewer layout (:func:`default_blueprint`) in the file.
+    """
+
+    def __init__(
+        self,
+        path: str | os.PathLike[str],
+        court: Court,
+        application_id: str = "fivepoint",
+        *,
+        recording_id: str | None = None,
+        spawn: bool = False,
+        serve: bool = False,
+        spawn_port: int = 9876,
+        serve_port: int = 9877,
+        web_port: int = 9090,
+        keep_server: bool = False,
+        jpeg_quality: int = 75,
+        frustum_image: bool = True,
+        footprint_depth_m: float | None = None,
+        line_step_m: float = 0.25,
+        blueprint: bool = True,
+    ) -> None:
+        self.path = Path(path)
+        self.court = court
+        self.jpeg_quality = int(jpeg_quality)
+        self.frustum_image = frustum_image
+        self.footprint_depth_m = footprint_depth_m
+        self.keep_server = keep_server
+        self.web_url: str | None = None
+        self.viewer_url: str | None = None
+        self._server: subprocess.Popen | None = None
+        self._closed = False
+        self._live: set[str] = set()
+        self._court_polys = court.polylines(line_step_m)
+        self._object_polys = object_polylines(court)
+        self._point_radius = 0.006 * max(court.length, court.width)
+
+        self.rec = rr.RecordingStream(application_id, recording_id=recording_id)
+        # the conventions' timelines only (no wall-clock `log_time` / `log_tick`)
+        self.rec.set_log_time_enabled(False)
+        self.rec.set_log_tick_enabled(False)
+        sinks: list[Any] = [rr.FileSink(str(self.path))]
+        if spawn:
+            sink = self._start_viewer("spawn", spawn_port, web_port)
+            if sink is not None:
+                sinks.append(sink)
+        if serve:
+            sink = self._start_viewer("serve", serve_port, web_port)
+            if sink is not None:
+                sinks.append(sink)
+        try:
+            self.rec.set_sinks(*sinks,
+                               default_blueprint=default_blueprint() if blueprint else None)
+        except Exception:  # e.g. the file cannot be created: no server left behind
+            self._stop_server()
+            raise
+        self._log_static()
+
+    # -- context manager ----------------------------------------------------------------------
+    def __enter__(self) -> Recording:
+        return self
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Flush and finish the file (idempotent); stop the web server unless ``keep_server``."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            self.rec.flush(timeout_sec=10.0)
+        except Exception as exc:  # a viewer that went away: the file sink is unaffected
+            warnings.warn(f"rerun: flushing to the viewer failed ({exc}); the file is complete",
+                          RuntimeWarning, stacklevel=2)
+        self.rec.disconnect()
+        if self._server is not None and not self.keep_server:
+            self._stop_server()
+
+    # -- viewers ------------------------------------------------------------------------------
+    def _start_viewer(self, mode: str, port: int, web_port: int) -> Any | None:
+        """A GrpcSink to a localhost viewer (``spawn``) or web server (``serve``) on ``port``,
+        started with the ``rerun`` command if nothing listens there yet; ``None`` (and a
+        warning) when that is not possible."""
+        def give_up(why: str) -> None:
+            warnings.warn(f"rerun: cannot {mode} a viewer ({why}); recording to "
+                          f"{self.path} only", RuntimeWarning, stacklevel=3)
+
+        exe = shutil.which("rerun")
+        if not port_open(port):
+            if exe is None:
+                give_up("the `rerun` command is not on PATH")
+                return None
+            if mode == "spawn" and sys.platform.startswith("linux") and not (
+                    os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")):
+                give_up("no display")
+                return None
+            args = [exe, "--bind", "127.0.0.1", "--port", str(port)]
+            if mode == "serve":
+                args += ["--serve-web", "--web-viewer-port", str(web_port)]
+            try:
+                # a session of its own: the `rerun` launcher runs the viewer binary as a child,
+                # and the whole group is stopped together (by this process group id only)
+                proc = subprocess.Popen(args, stdin=subprocess.DEVNULL,
+                                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                                        start_new_session=True,
+                                        env={**os.environ, "RERUN_APP_ONLY": "true"})
+            except OSError as exc:
+                give_up(str(exc))
+                return None
+            if not wait_for_port(port, proc, 15.0):
+                give_up(f"it did not start listening on 127.0.0.1:{port}")
+                stop_process_group(proc)
+                return None
+            if mode == "serve":
+                self._server = proc
+        url = grpc_url(port)
+        if mode == "serve":
+            self.web_url = f"http://127.0.0.1:{web_port}/?url={quote(url, safe='')}"
+            print(f"rerun web viewer: {self.web_url}", file=sys.stderr)
+        else:
+            self.viewer_url = url
+        return rr.GrpcSink(url)
+
+    def _stop_server(self) -> None:
+        if self._server is not None:
+            stop_process_group(self._server)
+            self._server = None
+
+    # -- static content -----------------------------------------------------------------------
+    def _log_static(self) -> None:
+        rec, court = self.rec, self.court
+        rec.log(WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        rec.log(BIRDSEYE_COURT, rr.LineStrips2D([p[:, :2] for p in self._court_polys],
+                                                colors=COURT_RGB,
+                                                radii=rr.components.Radius.ui_points(1.0)),
+                static=True)
+        rec.log(WORLD_COURT, rr.LineStrips3D(self._court_polys, colors=COURT_RGB,
+                                             radii=rr.components.Radius.ui_points(1.0)),
+                static=True)
+        if self._object_polys:
+            rec.log(WORLD_OBJECTS, rr.LineStrips3D(self._object_polys, colors=OBJECT_RGB,
+                                                   radii=rr.components.Radius.ui_points(1.5)),
+                    static=True)
+        refs = court.off_plane_points
+        if refs:
+            rec.log(WORLD_REFERENCES, rr.Points3D(np.array(list(refs.values()), float),
+                                                  labels=list(refs), colors=REFERENCE_RGB,
+                                                  radii=rr.components.Radius.ui_points(4.0)),
+                    static=True)
+
+    # -- per frame ----------------------------------------------------------------------------
+    def log_frame(self, index: int, time_s: float | None = None, image: np.ndarray | None = None,
+                  result: Any = None, image_size: tuple[int, int] | None = None) -> None:
+        """Log one frame at ``frame = index`` (and ``time = time_s`` seconds when given).
+
+        ``image`` is the frame, BGR (H, W, 3) or grey (H, W) uint8, or ``None``; ``result`` a
+        :class:`~fivepoint_sports.frames.result.FrameResult` (or anything with its ``status``,
+        ``camera``, ``keypoints``, ``reference_points`` and ``reproj_rms_px``, and optionally
+        ``std``), or ``None``.
+        A frame is drawn as calibrated when its status is ``ok`` and it has a camera; otherwise
+        only the image (and the status) is logged and the per-frame geometry is cleared.
+        ``image_size`` (w, h) is only needed without an image (default: twice the principal
+        point).
+        """
+        if self._closed:
+            raise RuntimeError("the recording is closed")
+        rec = self.rec
+        rec.set_time("frame", sequence=int(index))
+        if time_s is not None and math.isfinite(time_s):
+            rec.set_time("time", duration=float(time_s))
+        else:
+            rec.disable_timeline("time")
+        logged: set[str] = set()
+
+        def log(path: str, *archetypes: Any) -> None:
+            rec.log(path, *archetypes)
+            logged.add(path)
+
+        status = "none" if result is None else str(getattr(result, "status", "none"))
+        camera: Camera | None = getattr(result, "camera", None)
+        ok = status == "ok" and camera is not None
+        rec.log(STATUS, rr.TextLog(f"frame {index}: {status}"
+                                   + (f" ({result.method})" if ok and getattr(result, "method", "")
+                                      else ""),
+                                   level="INFO" if ok else "WARN"))
+
+        encoded = None
+        if image is not None:
+            image = np.asarray(image)
+            if image.dtype != np.uint8 or image.ndim not in (2, 3) or (
+                    image.ndim == 3 and image.shape[2] != 3):
+                raise ValueError("`image` must be a BGR (H, W, 3) or grey (H, W) uint8 array, "
+                                 f"got {image.dtype} {image.shape}")
+            rgb = np.ascontiguousarray(image[..., ::-1] if image.ndim == 3 else image)
+            encoded = rr.Image(rgb).compress(jpeg_quality=self.jpeg_quality)
+            log(IMAGE, encoded)
+            image_size = (image.shape[1], image.shape[0])
+
+        if ok:
+            assert camera is not None
+            if image_size is None:
+                cx, cy = camera.principal_point
+                image_size = (max(1, round(2 * cx)), max(1, round(2 * cy)))
+            self._log_calibrated(log, camera, result, image_size, encoded)
+
+        for path in sorted(self._live - logged):
+            rec.log(path, rr.Clear(recursive=path in _RECURSIVE))
+        self._live = logged
+
+    def _log_calibrated(self, log: Any, camera: Camera, result: Any,
+                        image_size: tuple[int, int], encoded: Any) -> None:
+        court = self.court
+        w, h = image_size
+        ui = rr.components.Radius.ui_points
+        r = self._point_radius
+
+        # -- image overlays
+        keypoints = dict(getattr(result, "keypoints", {}) or {})
+        refs = dict(getattr(result, "reference_points", {}) or {})
+        if keypoints or refs:
+            names = list(keypoints) + list(refs)
+            uv = np.array([keypoints[n] for n in keypoints] + [refs[n] for n in refs],
+                          float).reshape(-1, 2)
+            colours = [KEYPOINT_RGB] * len(keypoints) + [REFERENCE_RGB] * len(refs)
+            log(IMAGE_KEYPOINTS, rr.Points2D(uv, labels=names, colors=colours, radii=ui(4.0)))
+        strips = project_polylines(camera, self._court_polys, image_size)
+        obj = project_polylines(camera, self._object_polys, image_size)
+        if strips or obj:
+            log(IMAGE_COURT, rr.LineStrips2D(
+                strips + obj, radii=ui(1.0),
+                colors=[PROJECTED_COURT_RGB] * len(strips) + [PROJECTED_OBJECT_RGB] * len(obj)))
+
+        # -- bird's-eye: Chen's construction
+        reference = None
+        for name, e in refs.items():
+            if name in court.keypoints:
+                reference = (court.keypoints[name], e)
+                break
+        geo = chen_geometry(camera, reference)
+        for path, key, colour, label in ((G_PRIME, "G_prime", G_PRIME_RGB, "G'"),
+                                         (P0, "P0", P0_RGB, "P0"), (P1, "P1", P1_RGB, "P1"),
+                                         (PE, "Pe", PE_RGB, "Pe"),
+                                         (E_PRIME, "E_prime", E_PRIME_RGB, "E'")):
+            p = geo.get(key)
+            if p is not None and np.isfinite(p).all():
+                log(path, rr.Points2D([p], labels=[label], colors=colour, radii=r))
+        seg = line_through([geo["G_prime"], geo["P1"], geo["P0"]])
+        if seg is not None:
+            log(L2, rr.LineStrips2D([seg], labels=["L2"], colors=L2_RGB, radii=ui(1.5)))
+        if reference is not None:
+            seg = line_through([geo["Pe"], geo["E_prime"], geo["G_prime"]])
+            if seg is not None:
+                log(L3, rr.LineStrips2D([seg], labels=["L3"], colors=L3_RGB, radii=ui(1.5)))
+        depth = self.footprint_depth_m or (float(np.linalg.norm(camera.centre[:2]))
+                                           + 2.0 * court.length)
+        fp = ground_footprint(camera, image_size, depth)
+        if fp is not None:
+            log(FOOTPRINT, rr.LineStrips2D([fp], colors=FOOTPRINT_RGB, radii=ui(1.5)))
+
+        # -- 3-D camera.  Our R maps world to camera (x_cam = R (X - C)); rerun's Transform3D on
+        # the camera entity is given parent-from-child, i.e. camera -> world: X = R^T x_cam + C,
+        # so translation C and mat3x3 R^T.  The Pinhole's camera axes are OpenCV's (RDF).
+        log(WORLD_CAMERA, rr.Transform3D(translation=camera.centre, mat3x3=camera.R.T,
+                                         relation=rr.TransformRelation.ParentFromChild))
+        cx, cy = camera.principal_point
+        plane = max(1.0, 0.1 * float(np.linalg.norm(camera.centre)))
+        pinhole = rr.Pinhole(focal_length=camera.focal_px, principal_point=(cx, cy), width=w,
+                             height=h, camera_xyz=rr.ViewCoordinates.RDF,
+                             image_plane_distance=plane)
+        if self.frustum_image and encoded is not None:
+            log(WORLD_PINHOLE, pinhole, encoded)
+        else:
+            if WORLD_PINHOLE in self._live:  # drop an earlier frame's image from the frustum
+                self.rec.log(WORLD_PINHOLE, rr.Clear(recursive=False))
+            log(WORLD_PINHOLE, pinhole)
+
+        # -- plots
+        pan, tilt, roll = camera.angles_deg
+        rms = getattr(result, "reproj_rms_px", None)
+        values = {"focal_px": camera.focal_px, "pan_deg": pan, "tilt_deg": tilt,
+                  "roll_deg": roll, "reproj_rms_px": rms}
+        for name in PLOT_NAMES:
+            v = values[name]
+            if v is not None and math.isfinite(v):
+                log(f"{PLOTS}/{name}", rr.Scalars(float(v)))
+        std = getattr(result, "std", None) or {}
+        for name in STD_NAMES:
+            v = std.get(name)
+            if v is not None and math.isfinite(v):
+                log(f"{PLOTS}/std/{name}", rr.Scalars(float(v)))

@@ -1,0 +1,250 @@
+"""Levenberg-Marquardt bundle adjustment of one camera: focal, rotation and centre (7 parameters).
+
+Chen (2016), Sec. V refines the closed-form camera by minimising the reprojection error; here
+the rotation is updated as a left perturbation ``R <- exp([delta]x) R`` (a minimal, singularity-free
+local parameterisation) and the Jacobian is analytic (H&Z, Sec. A6.2; Marquardt's damping of the
+normal equations with their diagonal).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..camera import Camera, rodrigues
+from ..errors import DegenerateConfigurationError
+
+#: parameter order of :attr:`Camera.covariance`
+PARAMETERS = ("focal_px", "rot_x", "rot_y", "rot_z", "cam_x", "cam_y", "cam_z")
+
+
+def residuals_and_jacobian(f: float, R: np.ndarray, C: np.ndarray, pp: np.ndarray,
+                           x: np.ndarray, X: np.ndarray,
+                           jacobian: bool = True) -> tuple[np.ndarray, np.ndarray | None, float]:
+    """Reprojection residuals (2M,) ordered u0, v0, u1, ... and their Jacobian (2M, 7) with
+    respect to (f, delta, C). Also returns the smallest depth (<= 0: a point behind the camera).
+    """
+    Xc = (X - C) @ R.T
+    z = Xc[:, 2]
+    a = Xc[:, 0] / z
+    b = Xc[:, 1] / z
+    r = np.empty(2 * len(X))
+    r[0::2] = f * a + pp[0] - x[:, 0]
+    r[1::2] = f * b + pp[1] - x[:, 1]
+    if not jacobian:
+        return r, None, float(z.min())
+    J = np.empty((2 * len(X), 7))
+    J[0::2, 0] = a
+    J[1::2, 0] = b
+    # d(u, v)/d(delta) for R <- exp([delta]x) R
+    J[0::2, 1] = -f * a * b
+    J[0::2, 2] = f * (1.0 + a * a)
+    J[0::2, 3] = -f * b
+    J[1::2, 1] = -f * (1.0 + b * b)
+    J[1::2, 2] = f * a * b
+    J[1::2, 3] = f * a
+    # d(u, v)/dC = -(f / z) (R_row - a R_2)
+    fz = (f / z)[:, None]
+    J[0::2, 4:7] = -fz * (R[0] - a[:, None] * R[2])
+    J[1::2, 4:7] = -fz * (R[1] - b[:, None] * R[2])
+    return r, J, float(z.min())
+
+
+def line_residuals_and_jacobian(f: float, R: np.ndarray, C: np.ndarray, pp: np.ndarray,
+                                x: np.ndarray, X: np.ndarray, n: np.ndarray,
+                                jacobian: bool = True
+                                ) -> tuple[np.ndarray, np.ndarray | None, float]:
+    """Point-to-line residuals ``n . (pi(X) - x)`` (M,) and their Jacobian (M, 7): the rows of
+    :func:`residuals_and_jacobian` combined along each normal ``n`` (M, 2), without forming
+    them (the refinement against line pixels spends most of its time here)."""
+    Xc = (X - C) @ R.T
+    z = Xc[:, 2]
+    a = Xc[:, 0] / z
+    b = Xc[:, 1] / z
+    n0, n1 = n[:, 0], n[:, 1]
+    e = n0 * (f * a + pp[0] - x[:, 0]) + n1 * (f * b + pp[1] - x[:, 1])
+    if not jacobian:
+        return e, None, float(z.min())
+    J = np.empty((len(X), 7))
+    J[:, 0] = n0 * a + n1 * b
+    J[:, 1] = n0 * (-f * a * b) + n1 * (-f * (1.0 + b * b))
+    J[:, 2] = n0 * (f * (1.0 + a * a)) + n1 * (f * a * b)
+    J[:, 3] = n0 * (-f * b) + n1 * (f * a)
+    fz = (f / z)[:, None]
+    J[:, 4:7] = n0[:, None] * (-fz * (R[0] - a[:, None] * R[2])) + \
+        n1[:, None] * (-fz * (R[1] - b[:, None] * R[2]))
+    return e, J, float(z.min())
+
+
+@dataclass(frozen=True)
+class RefinementReport:
+    """How a refinement went: iterations taken, costs (sum of squared residuals, px^2)."""
+
+    iterations: int
+    initial_cost: float
+    final_cost: float
+    converged: bool
+
+
+def refine(camera: Camera, image_points: Any, world_points: Any, *, max_iterations: int = 50,
+           sigma_px: float | None = None, return_report: bool = False) -> Any:
+    """Bundle-adjust ``camera`` (f, R, C; principal point fixed) over M >= 4 correspondences.
+
+    Parameters
+    ----------
+    camera : Camera
+        Starting point, e.g. from :func:`fivepoint_sports.solve_five_point`.
+    image_points : (M, 2) array_like
+        Pixels.
+    world_points : (M, 3) array_like
+        Court metres (any mix of ground and off-plane points).
+    max_iterations : int
+        Levenberg-Marquardt iterations at most.
+    sigma_px : float, optional
+        Known pixel noise for the covariance; by default estimated from the residuals,
+        ``sigma^2 = cost / (2M - 7)``.
+    return_report : bool
+        Also return a :class:`RefinementReport`.
+
+    Returns
+    -------
+    Camera
+        With ``rms_px`` (over the M points) and ``covariance`` (7 x 7, in the order of
+        :data:`PARAMETERS`; rotation in rad as a left perturbation). Never worse than the start:
+        only steps that lower the cost are taken.
+    """
+    x = np.asarray(image_points, dtype=float).reshape(-1, 2)
+    X = np.asarray(world_points, dtype=float).reshape(-1, 3)
+    if len(x) != len(X):
+        raise ValueError(f"`image_points` has {len(x)} rows but `world_points` has {len(X)}")
+    if len(x) < 4:
+        raise ValueError(f"refine needs at least 4 correspondences, got {len(x)}")
+    if not (np.isfinite(x).all() and np.isfinite(X).all()):
+        raise ValueError("`image_points` and `world_points` must be finite")
+    f, R, C, pp = camera.focal_px, camera.R.copy(), camera.centre.copy(), camera.principal_point
+    r, J, depth = residuals_and_jacobian(f, R, C, pp, x, X)
+    if depth <= 0:
+        raise DegenerateConfigurationError("the starting camera has points behind it")
+    cost = initial_cost = float(r @ r)
+    lam = 1e-4
+    converged = False
+    iteration = 0
+    for iteration in range(1, max_iterations + 1):  # noqa: B007
+        JtJ = J.T @ J
+        g = J.T @ r
+        diag = np.maximum(JtJ.diagonal(), 1e-12)
+        improved = False
+        while lam < 1e16:
+            A = JtJ.copy()
+            A.flat[::8] += lam * diag
+            try:
+                step = np.linalg.solve(A, -g)
+            except np.linalg.LinAlgError:
+                lam *= 10.0
+                continue
+            f_new = f + step[0]
+            R_new = rodrigues(step[1:4]) @ R
+            C_new = C + step[4:7]
+            if f_new > 0:
+                r_new, _, depth_new = residuals_and_jacobian(f_new, R_new, C_new, pp, x, X,
+                                                             jacobian=False)
+                cost_new = float(r_new @ r_new)
+                if depth_new > 0 and cost_new < cost:
+                    improved = True
+                    break
+            lam *= 10.0
+        if not improved:
+            converged = True
+            break
+        lam = max(lam / 10.0, 1e-12)
+        # the step's size in residual units: small against the residual means converged
+        step_size = float(np.sqrt(diag @ (step * step)))
+        f, R, C, cost = f_new, R_new, C_new, cost_new
+        r, J, _ = residuals_and_jacobian(f, R, C, pp, x, X)
+        if step_size <= 1e-6 * (math.sqrt(cost) + 1e-9):
+            converged = True
+            break
+    # re-orthonormalise R against accumulated rounding
+    U, _, Vt = np.linalg.svd(R)
+    R = U @ Vt
+    dof = 2 * len(x) - 7
+    sigma2 = sigma_px**2 if sigma_px is not None else (cost / dof if dof > 0 else math.nan)
+    JtJ = J.T @ J
+    try:
+        covariance = sigma2 * np.linalg.inv(JtJ)
+    except np.linalg.LinAlgError:
+        covariance = np.full((7, 7), np.nan)
+    refined = Camera(f, R, C, pp, math.sqrt(cost / len(x)), covariance)
+    if return_report:
+        return refined, RefinementReport(iteration, initial_cost, cost, converged)
+    return refined
+
+
+def refine_point_to_line(camera: Camera, world_points: Any, image_points: Any, normals: Any, *,
+                         huber_px: Any = 1.5, max_iterations: int = 10,
+                         weights: Any = None, fix_centre: bool = False) -> Camera:
+    """Adjust f, R, C so that each world point (M, 3) projects onto the image line through its
+    image point (M, 2) with unit normal (M, 2): Levenberg-Marquardt on ``n . (pi(X) - x)`` with
+    Huber weights (iteratively reweighted), for fitting a court model to line pixels. A point
+    correspondence enters as two rows with the normals (1, 0) and (0, 1); ``weights`` (M,)
+    scale each row's squared residual; ``huber_px`` is a scalar or one per row;
+    ``fix_centre`` keeps C and adjusts only f and R (a camera known to stand still)."""
+    X = np.asarray(world_points, float).reshape(-1, 3)
+    x = np.asarray(image_points, float).reshape(-1, 2)
+    n = np.asarray(normals, float).reshape(-1, 2)
+    prior = np.ones(len(X)) if weights is None else np.asarray(weights, float).reshape(-1)
+    huber_px = np.broadcast_to(np.asarray(huber_px, float), (len(X),))
+    if len(X) < 7:
+        raise ValueError(f"point-to-line refinement needs at least 7 points, got {len(X)}")
+    f, R, C, pp = camera.focal_px, camera.R.copy(), camera.centre.copy(), camera.principal_point
+
+    def project_residuals(f: float, R: np.ndarray, C: np.ndarray, jac: bool) -> tuple:
+        e, Je, depth = line_residuals_and_jacobian(f, R, C, pp, x, X, n, jacobian=jac)
+        if Je is not None and fix_centre:
+            Je = Je[:, :4]
+        return e, Je, depth
+
+    def robust_cost(e: np.ndarray) -> float:
+        a = np.abs(e)
+        rho = np.where(a <= huber_px, 0.5 * e * e, huber_px * (a - 0.5 * huber_px))
+        return float(np.sum(prior * rho))
+
+    e, J, depth = project_residuals(f, R, C, True)
+    if depth <= 0:
+        raise DegenerateConfigurationError("the starting camera has points behind it")
+    cost = robust_cost(e)
+    lam = 1e-3
+    for _ in range(max_iterations):
+        wts = prior * np.where(np.abs(e) <= huber_px, 1.0,
+                               huber_px / np.maximum(np.abs(e), 1e-12))
+        Jw = J * wts[:, None]
+        JtJ = J.T @ Jw
+        g = Jw.T @ e
+        diag = np.maximum(JtJ.diagonal(), 1e-12)
+        improved = False
+        while lam < 1e12:
+            A = JtJ.copy()
+            A.flat[::len(diag) + 1] += lam * diag
+            step = np.linalg.solve(A, -g)
+            f_new, R_new = f + step[0], rodrigues(step[1:4]) @ R
+            C_new = C if fix_centre else C + step[4:7]
+            if f_new > 0:
+                e_new, _, depth_new = project_residuals(f_new, R_new, C_new, False)
+                cost_new = robust_cost(e_new)
+                if depth_new > 0 and cost_new < cost:
+                    improved = True
+                    break
+            lam *= 10.0
+        if not improved:
+            break
+        lam = max(lam / 10.0, 1e-9)
+        drop = (cost - cost_new) / max(cost, 1e-300)
+        f, R, C, cost = f_new, R_new, C_new, cost_new
+        e, J, _ = project_residuals(f, R, C, True)
+        if drop < 1e-8:
+            break
+    U, _, Vt = np.linalg.svd(R)
+    return Camera(f, U @ Vt, C, pp)
