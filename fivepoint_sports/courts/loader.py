@@ -51,6 +51,8 @@ import itertools
 import math
 import re
 from collections.abc import Iterable, Mapping
+from importlib.resources import files
+from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Any, NoReturn
 
@@ -61,7 +63,18 @@ from ..errors import CourtFileError
 from .expressions import FUNCTIONS, evaluate, show_value
 from .model import RGB, Court, CourtLine, Point3, ReferenceObject, Surface, did_you_mean
 
-COURTS_DIR = Path(__file__).resolve().parents[2] / "courts"
+
+def _bundled() -> Path | Traversable:
+    """The shipped court YAMLs: the repository's top-level ``courts/``, installed inside the
+    package as ``fivepoint_sports.courts.bundled``; run from a checkout that is not installed,
+    that folder itself."""
+    try:
+        return files("fivepoint_sports.courts.bundled")
+    except ModuleNotFoundError:
+        return Path(__file__).resolve().parents[2] / "courts"
+
+
+BUNDLED = _bundled()
 
 LINE_KINDS = ("segment", "circle", "arc")
 POINT_KINDS = ("junction", "end", "spot")
@@ -77,8 +90,8 @@ def _is_real(value: Any) -> bool:
 
 
 def list_courts() -> list[str]:
-    """Names of the courts shipped in the top-level ``courts/`` folder."""
-    return sorted(p.stem for p in COURTS_DIR.glob("*.yaml"))
+    """Names of the courts shipped with the package (the repository's ``courts/`` folder)."""
+    return sorted(p.name[:-5] for p in BUNDLED.iterdir() if p.name.endswith(".yaml"))
 
 
 def load_court(name_or_path: str | Path, **params: float) -> Court:
@@ -98,7 +111,7 @@ def load_court(name_or_path: str | Path, **params: float) -> Court:
     return _Builder(file, params).build(data, path)
 
 
-def _court_path(name_or_path: str | Path) -> Path:
+def _court_path(name_or_path: str | Path) -> Path | Traversable:
     text = str(name_or_path)
     looks_like_path = "/" in text or "\\" in text or text.endswith((".yaml", ".yml"))
     if isinstance(name_or_path, Path) or looks_like_path:
@@ -109,7 +122,7 @@ def _court_path(name_or_path: str | Path) -> Path:
         return path
     known = list_courts()
     if text in known:
-        return COURTS_DIR / f"{text}.yaml"
+        return BUNDLED / f"{text}.yaml"
     close = difflib.get_close_matches(text, known, n=3, cutoff=0.5)
     hint = f"; close matches: {', '.join(close)}" if close else ""
     raise CourtFileError(
@@ -119,9 +132,10 @@ def _court_path(name_or_path: str | Path) -> Path:
     )
 
 
-def _display(path: Path) -> str:
+def _display(path: Path | Traversable) -> str:
+    """A court file's name in messages: relative to the working folder where it is inside it."""
     try:
-        return str(path.resolve().relative_to(Path.cwd().resolve()))
+        return str(Path(str(path)).resolve().relative_to(Path.cwd().resolve()))
     except ValueError:
         return str(path)
 

@@ -10,6 +10,7 @@ import itertools
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from importlib.resources.abc import Traversable
 from pathlib import Path
 
 import numpy as np
@@ -137,7 +138,7 @@ class Court:
     line_colour: RGB
     length: float
     width: float
-    source: Path | None = None
+    source: Path | Traversable | None = None
 
     def __repr__(self) -> str:
         return (
