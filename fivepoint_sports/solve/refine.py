@@ -1,9 +1,10 @@
-"""Levenberg-Marquardt bundle adjustment of one camera: focal, rotation and centre (7 parameters).
+"""Refinement of one camera, focal, rotation and centre (7 parameters), by the Levenberg-Marquardt
+loop of :mod:`.lm`: bundle adjustment over point correspondences (:func:`refine`) and the fit of a
+court model to line pixels (:func:`refine_point_to_line`).
 
 Chen (2016), Sec. V refines the closed-form camera by minimising the reprojection error; here
 the rotation is updated as a left perturbation ``R <- exp([delta]x) R`` (a minimal, singularity-free
-local parameterisation) and the Jacobian is analytic (H&Z, Sec. A6.2; Marquardt's damping of the
-normal equations with their diagonal).
+local parameterisation) and the Jacobian is analytic (H&Z, Sec. A6.2).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from ..camera import Camera, rodrigues
-from ..errors import DegenerateConfigurationError
+from .lm import Damping, Linearisation, levenberg_marquardt
 
 #: parameter order of :attr:`Camera.covariance`
 PARAMETERS = ("focal_px", "rot_x", "rot_y", "rot_z", "cam_x", "cam_y", "cam_z")
@@ -89,6 +90,82 @@ class RefinementReport:
     converged: bool
 
 
+#: a camera as the refinements move it: focal (px), world-to-camera rotation, centre (m)
+CameraState = tuple[float, np.ndarray, np.ndarray]
+
+
+def _moved(state: CameraState, delta: np.ndarray, fix_centre: bool = False
+           ) -> CameraState | None:
+    """``state`` moved by ``delta`` = (df, rotation vector, dC), the rotation as a left
+    perturbation ``R <- exp([delta]x) R``; None where the focal length would not be positive."""
+    f, R, C = state
+    f_new = f + delta[0]
+    if not f_new > 0:
+        return None
+    return f_new, rodrigues(delta[1:4]) @ R, C if fix_centre else C + delta[4:7]
+
+
+@dataclass(frozen=True)
+class Reprojection:
+    """Bundle adjustment: the squared reprojection error of points ``X`` (M, 3) seen at
+    ``x`` (M, 2)."""
+
+    x: np.ndarray
+    X: np.ndarray
+    pp: np.ndarray
+
+    def evaluate(self, state: CameraState, jacobian: bool) -> Linearisation | None:
+        r, J, depth = residuals_and_jacobian(*state, self.pp, self.x, self.X, jacobian)
+        if depth <= 0:
+            return None
+        if J is None:
+            return Linearisation(float(r @ r))
+        return Linearisation(float(r @ r), J.T @ J, J.T @ r)
+
+    def step(self, state: CameraState, delta: np.ndarray) -> CameraState | None:
+        return _moved(state, delta)
+
+
+@dataclass(frozen=True)
+class PointToLine:
+    """A court model fitted to line pixels: the Huber cost of the distances ``n . (pi(X) - x)``
+    (each row scaled by ``prior``), iteratively reweighted; ``fix_centre`` keeps C."""
+
+    x: np.ndarray
+    X: np.ndarray
+    n: np.ndarray
+    pp: np.ndarray
+    prior: np.ndarray
+    huber_px: np.ndarray
+    fix_centre: bool
+
+    def evaluate(self, state: CameraState, jacobian: bool) -> Linearisation | None:
+        e, J, depth = line_residuals_and_jacobian(*state, self.pp, self.x, self.X, self.n,
+                                                  jacobian)
+        if depth <= 0:
+            return None
+        a = np.abs(e)
+        huber = self.huber_px
+        rho = np.where(a <= huber, 0.5 * e * e, huber * (a - 0.5 * huber))
+        cost = float(np.sum(self.prior * rho))
+        if J is None:
+            return Linearisation(cost)
+        if self.fix_centre:
+            J = J[:, :4]
+        weights = self.prior * np.where(a <= huber, 1.0, huber / np.maximum(a, 1e-12))
+        Jw = J * weights[:, None]
+        return Linearisation(cost, J.T @ Jw, Jw.T @ e)
+
+    def step(self, state: CameraState, delta: np.ndarray) -> CameraState | None:
+        return _moved(state, delta, self.fix_centre)
+
+
+def _orthonormal(R: np.ndarray) -> np.ndarray:
+    """The rotation nearest ``R``: re-orthonormalised against accumulated rounding."""
+    U, _, Vt = np.linalg.svd(R)
+    return U @ Vt
+
+
 def refine(camera: Camera, image_points: Any, world_points: Any, *, max_iterations: int = 50,
            sigma_px: float | None = None, return_report: bool = False) -> Any:
     """Bundle-adjust ``camera`` (f, R, C; principal point fixed) over M >= 4 correspondences.
@@ -124,62 +201,22 @@ def refine(camera: Camera, image_points: Any, world_points: Any, *, max_iteratio
         raise ValueError(f"refine needs at least 4 correspondences, got {len(x)}")
     if not (np.isfinite(x).all() and np.isfinite(X).all()):
         raise ValueError("`image_points` and `world_points` must be finite")
-    f, R, C, pp = camera.focal_px, camera.R.copy(), camera.centre.copy(), camera.principal_point
-    r, J, depth = residuals_and_jacobian(f, R, C, pp, x, X)
-    if depth <= 0:
-        raise DegenerateConfigurationError("the starting camera has points behind it")
-    cost = initial_cost = float(r @ r)
-    lam = 1e-4
-    converged = False
-    iteration = 0
-    for iteration in range(1, max_iterations + 1):  # noqa: B007
-        JtJ = J.T @ J
-        g = J.T @ r
-        diag = np.maximum(JtJ.diagonal(), 1e-12)
-        improved = False
-        while lam < 1e16:
-            A = JtJ.copy()
-            A.flat[::8] += lam * diag
-            try:
-                step = np.linalg.solve(A, -g)
-            except np.linalg.LinAlgError:
-                lam *= 10.0
-                continue
-            f_new = f + step[0]
-            R_new = rodrigues(step[1:4]) @ R
-            C_new = C + step[4:7]
-            if f_new > 0:
-                r_new, _, depth_new = residuals_and_jacobian(f_new, R_new, C_new, pp, x, X,
-                                                             jacobian=False)
-                cost_new = float(r_new @ r_new)
-                if depth_new > 0 and cost_new < cost:
-                    improved = True
-                    break
-            lam *= 10.0
-        if not improved:
-            converged = True
-            break
-        lam = max(lam / 10.0, 1e-12)
-        # the step's size in residual units: small against the residual means converged
-        step_size = float(np.sqrt(diag @ (step * step)))
-        f, R, C, cost = f_new, R_new, C_new, cost_new
-        r, J, _ = residuals_and_jacobian(f, R, C, pp, x, X)
-        if step_size <= 1e-6 * (math.sqrt(cost) + 1e-9):
-            converged = True
-            break
-    # re-orthonormalise R against accumulated rounding
-    U, _, Vt = np.linalg.svd(R)
-    R = U @ Vt
+    pp = camera.principal_point
+    fit = levenberg_marquardt(Reprojection(x, X, pp),
+                              (camera.focal_px, camera.R.copy(), camera.centre.copy()),
+                              damping=Damping(1e-4, 1e16, 1e-12),
+                              max_iterations=max_iterations, min_step_ratio=1e-6)
+    f, R, C = fit.state
     dof = 2 * len(x) - 7
-    sigma2 = sigma_px**2 if sigma_px is not None else (cost / dof if dof > 0 else math.nan)
-    JtJ = J.T @ J
+    sigma2 = sigma_px**2 if sigma_px is not None else (fit.cost / dof if dof > 0 else math.nan)
     try:
-        covariance = sigma2 * np.linalg.inv(JtJ)
+        covariance = sigma2 * np.linalg.inv(fit.JtJ)
     except np.linalg.LinAlgError:
         covariance = np.full((7, 7), np.nan)
-    refined = Camera(f, R, C, pp, math.sqrt(cost / len(x)), covariance)
+    refined = Camera(f, _orthonormal(R), C, pp, math.sqrt(fit.cost / len(x)), covariance)
     if return_report:
-        return refined, RefinementReport(iteration, initial_cost, cost, converged)
+        return refined, RefinementReport(fit.iterations, fit.initial_cost, fit.cost,
+                                         fit.converged)
     return refined
 
 
@@ -196,55 +233,13 @@ def refine_point_to_line(camera: Camera, world_points: Any, image_points: Any, n
     x = np.asarray(image_points, float).reshape(-1, 2)
     n = np.asarray(normals, float).reshape(-1, 2)
     prior = np.ones(len(X)) if weights is None else np.asarray(weights, float).reshape(-1)
-    huber_px = np.broadcast_to(np.asarray(huber_px, float), (len(X),))
+    huber = np.broadcast_to(np.asarray(huber_px, float), (len(X),))
     if len(X) < 7:
         raise ValueError(f"point-to-line refinement needs at least 7 points, got {len(X)}")
-    f, R, C, pp = camera.focal_px, camera.R.copy(), camera.centre.copy(), camera.principal_point
-
-    def project_residuals(f: float, R: np.ndarray, C: np.ndarray, jac: bool) -> tuple:
-        e, Je, depth = line_residuals_and_jacobian(f, R, C, pp, x, X, n, jacobian=jac)
-        if Je is not None and fix_centre:
-            Je = Je[:, :4]
-        return e, Je, depth
-
-    def robust_cost(e: np.ndarray) -> float:
-        a = np.abs(e)
-        rho = np.where(a <= huber_px, 0.5 * e * e, huber_px * (a - 0.5 * huber_px))
-        return float(np.sum(prior * rho))
-
-    e, J, depth = project_residuals(f, R, C, True)
-    if depth <= 0:
-        raise DegenerateConfigurationError("the starting camera has points behind it")
-    cost = robust_cost(e)
-    lam = 1e-3
-    for _ in range(max_iterations):
-        wts = prior * np.where(np.abs(e) <= huber_px, 1.0,
-                               huber_px / np.maximum(np.abs(e), 1e-12))
-        Jw = J * wts[:, None]
-        JtJ = J.T @ Jw
-        g = Jw.T @ e
-        diag = np.maximum(JtJ.diagonal(), 1e-12)
-        improved = False
-        while lam < 1e12:
-            A = JtJ.copy()
-            A.flat[::len(diag) + 1] += lam * diag
-            step = np.linalg.solve(A, -g)
-            f_new, R_new = f + step[0], rodrigues(step[1:4]) @ R
-            C_new = C if fix_centre else C + step[4:7]
-            if f_new > 0:
-                e_new, _, depth_new = project_residuals(f_new, R_new, C_new, False)
-                cost_new = robust_cost(e_new)
-                if depth_new > 0 and cost_new < cost:
-                    improved = True
-                    break
-            lam *= 10.0
-        if not improved:
-            break
-        lam = max(lam / 10.0, 1e-9)
-        drop = (cost - cost_new) / max(cost, 1e-300)
-        f, R, C, cost = f_new, R_new, C_new, cost_new
-        e, J, _ = project_residuals(f, R, C, True)
-        if drop < 1e-8:
-            break
-    U, _, Vt = np.linalg.svd(R)
-    return Camera(f, U @ Vt, C, pp)
+    pp = camera.principal_point
+    fit = levenberg_marquardt(PointToLine(x, X, n, pp, prior, huber, fix_centre),
+                              (camera.focal_px, camera.R.copy(), camera.centre.copy()),
+                              damping=Damping(1e-3, 1e12, 1e-9),
+                              max_iterations=max_iterations, min_relative_drop=1e-8)
+    f, R, C = fit.state
+    return Camera(f, _orthonormal(R), C, pp)
