@@ -15,7 +15,7 @@ from typer.testing import CliRunner
 
 from fivepoint_sports.batch import parallel
 from fivepoint_sports.batch.plan import Chunk, plan_chunks
-from fivepoint_sports.batch.run import InOrder, run_chunk
+from fivepoint_sports.batch.run import InOrder, RunOptions, run_batch, run_chunk
 from fivepoint_sports.cli import app
 from fivepoint_sports.courts.loader import load_court
 from fivepoint_sports.frames.result import FrameRecord
@@ -48,7 +48,7 @@ def rows_of(path: Path) -> dict[tuple[str, int], dict[str, str]]:
 
 
 def assert_same_rows(a: dict, b: dict) -> None:
-    assert a.keys() == b.keys()
+    assert list(a) == list(b)  # the same rows, in plan order
     for key, row in a.items():
         for column, value in row.items():
             if column == "time_ms":  # wall-clock
@@ -174,12 +174,15 @@ def test_tasks_and_records_pickle(clips: list[Path]) -> None:
     records = run_chunk(Chunk(chunk.sources, chunk.files, True, 10, 12), "tennis")
     assert [r.frame for r in records] == [10, 11]
     again = pickle.loads(pickle.dumps(records))
-    assert isinstance(again[0], FrameRecord) and again[0].camera == records[0].camera
-    cam = again[0].camera_object()
-    assert cam is not None and cam.focal_px == records[0].camera["focal_px"]
+    assert isinstance(again[0], FrameRecord) and again[0].camera is not None
+    assert again[0].camera.to_dict() == records[0].camera.to_dict()  # bit for bit
     pickle.loads(pickle.dumps(load_court("tennis")))
     order = InOrder()
     assert order.add(1, [records[1]]) == [] and order.add(0, [records[0]]) == records
+    # a run that stops writes what it holds, in plan order
+    order = InOrder()
+    assert order.add(2, [records[1]]) == [] and order.add(1, [records[0]]) == []
+    assert order.rest() == [records[0], records[1]] and order.rest() == []
 
 
 def test_scheduler_errors_are_clean(clips: list[Path], tmp_path: Path,
@@ -243,10 +246,10 @@ def test_the_command_reports_a_failed_chunk_and_exits_1(clips: list[Path], tmp_p
         def start(self) -> InProcess:
             return self
 
-        def run(self, chunks, court, **options):  # type: ignore[override]
+        def run(self, chunks, court, options=None):  # type: ignore[override]
             yield parallel.ChunkOutcome(0, chunks[0], [], "ValueError: boom")
             for i, chunk in enumerate(chunks[1:], start=1):
-                yield parallel.ChunkOutcome(i, chunk, run_chunk(chunk, court, **options))
+                yield parallel.ChunkOutcome(i, chunk, run_chunk(chunk, court, options))
 
     monkeypatch.setattr(parallel, "ParallelRunner", InProcess)
     out = tmp_path / "c.csv"
@@ -254,3 +257,90 @@ def test_the_command_reports_a_failed_chunk_and_exits_1(clips: list[Path], tmp_p
                                  str(out), "--workers", "2", "--chunk-frames", "20"])
     assert result.exit_code == 1 and "boom" in result.output and "--resume" in result.output
     assert sorted(int(r["frame"]) for r in read_camera_csv(out)) == list(range(20, FRAMES))
+
+
+class Sink:
+    """A sink that keeps what it is given."""
+
+    def __init__(self) -> None:
+        self.got: list[tuple[str, int, bool]] = []
+
+    def write(self, record: FrameRecord, image: np.ndarray | None = None) -> None:
+        self.got.append((record.source, record.frame, image is not None))
+
+
+def records(source: str, frames: range) -> list[FrameRecord]:
+    return [FrameRecord(source, i, None, "no_fit") for i in frames]
+
+
+class Scripted:
+    """A runner that finishes the chunks in a given order, then (optionally) is interrupted."""
+
+    def __init__(self, order: list[int], interrupt: bool = False) -> None:
+        self.order, self.interrupt = order, interrupt
+
+    def run(self, chunks, court, options=None):  # type: ignore[no-untyped-def]
+        for i in self.order:
+            yield parallel.ChunkOutcome(i, chunks[i], records(chunks[i].sources[0], range(2)))
+        if self.interrupt:
+            raise KeyboardInterrupt
+
+
+CHUNKS = [Chunk((f"clip{i}.mp4",), (f"/clip{i}.mp4",), True) for i in range(3)]
+
+
+def test_the_run_loop_writes_in_plan_order_and_keeps_what_it_holds_when_stopped() -> None:
+    court = load_court("tennis")
+    sink = Sink()
+    assert run_batch(CHUNKS, court, [sink], runner=Scripted([2, 0, 1])) == 0  # type: ignore
+    assert [s for s, _, _ in sink.got] == ["clip0.mp4"] * 2 + ["clip1.mp4"] * 2 + ["clip2.mp4"] * 2
+    # stopped with chunk 1 unfinished: chunk 0's records went out at once, chunk 2's (held
+    # for chunk 1) on the way out
+    sink = Sink()
+    with pytest.raises(KeyboardInterrupt):
+        run_batch(CHUNKS, court, [sink], runner=Scripted([2, 0], interrupt=True))  # type: ignore
+    assert [s for s, _, _ in sink.got] == ["clip0.mp4"] * 2 + ["clip2.mp4"] * 2
+
+
+def test_a_serial_chunk_that_raises_is_reported_and_the_others_go_on(
+        clips: list[Path], monkeypatch: pytest.MonkeyPatch) -> None:
+    import fivepoint_sports.batch.run as run
+
+    calibrate_image = run.calibrate_image
+
+    def failing(image, court, *args, **kw):  # type: ignore[no-untyped-def]
+        failing.calls += 1
+        if failing.calls == 2:  # the first chunk's second frame
+            raise RuntimeError("boom")
+        return calibrate_image(image, court, *args, **kw)
+
+    failing.calls = 0
+    monkeypatch.setattr(run, "calibrate_image", failing)
+    chunks = [Chunk((str(c),), (str(c),), True, 0, 3) for c in clips]
+    sink, failures = Sink(), []
+    n = run_batch(chunks, load_court("tennis"), [sink], options=RunOptions(track=False),
+                  on_failure=lambda chunk, message: failures.append((chunk, message)))
+    assert n == 1 and failures == [(chunks[0], "RuntimeError: boom")]
+    assert sink.got == [(str(clips[0]), 0, True)] + [(str(clips[1]), i, True) for i in range(3)]
+
+
+def test_a_parallel_debug_run_writes_the_sheets_a_serial_one_does(clips: list[Path],
+                                                                   tmp_path: Path) -> None:
+    import cv2
+
+    folder = tmp_path / "frames"
+    folder.mkdir()
+    cap = cv2.VideoCapture(str(clips[0]))
+    for i in range(4):
+        ok, image = cap.read()
+        assert ok and cv2.imwrite(str(folder / f"f{i}.png"), image)
+    cap.release()
+    sheets = {}
+    for how in (["--workers", "1"], ["--workers", "2", "--chunk-frames", "2"]):
+        debug = tmp_path / how[1]
+        code, output = calibrate(folder, "--csv", tmp_path / f"{how[1]}.csv", "--debug-dir",
+                                 debug, *how)
+        assert code == 0, output
+        sheets[how[1]] = {p.name: p.read_bytes() for p in debug.iterdir()}
+    assert sorted(sheets["1"]) == [f"f{i}.jpg" for i in range(4)]
+    assert sheets["1"] == sheets["2"]  # drawn by the workers, written by the parent

@@ -4,19 +4,16 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterator
-from pathlib import Path
 from typing import Any, NamedTuple
 
 import cv2
-import numpy as np
 
 from ..courts.model import Court
 from ..frames.result import FrameRecord
 from .plan import Chunk
-from .run import run_chunk
+from .run import RunOptions, error_message, run_chunk
 
 
-# -- parallel runs ---------------------------------------------------------------------------------
 class ParallelError(RuntimeError):
     """A parallel run cannot start or go on (no dask, no scheduler, a worker process died)."""
 
@@ -31,7 +28,7 @@ def _run_chunk_guarded(*args: Any, **kwargs: Any) -> list[FrameRecord]:
     try:
         return run_chunk(*args, **kwargs)
     except Exception as exc:
-        raise ChunkError(f"{type(exc).__name__}: {exc}") from None
+        raise ChunkError(error_message(exc)) from None
 
 
 class ChunkOutcome(NamedTuple):
@@ -44,7 +41,7 @@ class ChunkOutcome(NamedTuple):
 
 
 def _message(exc: BaseException) -> str:
-    return str(exc) if isinstance(exc, ChunkError) else f"{type(exc).__name__}: {exc}"
+    return str(exc) if isinstance(exc, ChunkError) else error_message(exc)
 
 
 def _init_worker() -> None:  # pragma: no cover - runs in the worker processes
@@ -108,16 +105,12 @@ class ParallelRunner:
     def __exit__(self, exc_type: Any, exc: Any, tb: Any) -> None:
         self.close(abort=exc_type is not None)
 
-    def run(self, chunks: list[Chunk], court: Court | str, *,
-            principal_point: np.ndarray | None = None, track: bool = True,
-            fix_position: bool = True, debug_dir: str | Path | None = None,
+    def run(self, chunks: list[Chunk], court: Court | str, options: RunOptions | None = None,
             ) -> Iterator[ChunkOutcome]:
         """Submit every chunk, yield each as it completes. A chunk whose task raised comes
         with ``error`` (its frames stay undone: a resumed run does them)."""
         self.start()
-        options = {"principal_point": principal_point, "track": track,
-                   "fix_position": fix_position,
-                   "debug_dir": None if debug_dir is None else os.path.abspath(debug_dir)}
+        options = options or RunOptions()
         if self._client is not None:
             yield from self._run_dask(chunks, court, options)
             return
@@ -126,7 +119,7 @@ class ParallelRunner:
 
         position = {}
         for i, chunk in enumerate(chunks):
-            fut = self._pool.submit(_run_chunk_guarded, chunk, court, **options)
+            fut = self._pool.submit(_run_chunk_guarded, chunk, court, options)
             position[fut] = i
             self._futures.append(fut)
         for fut in as_completed(position):
@@ -141,14 +134,14 @@ class ParallelRunner:
             yield ChunkOutcome(i, chunks[i], records)
 
     def _run_dask(self, chunks: list[Chunk], court: Court | str,
-                  options: dict[str, Any]) -> Iterator[ChunkOutcome]:
+                  options: RunOptions) -> Iterator[ChunkOutcome]:
         import distributed
 
         client = self._client
         court_data = client.scatter(court, broadcast=True, hash=False)
         position, futures = {}, []
         for i, chunk in enumerate(chunks):
-            fut = client.submit(_run_chunk_guarded, chunk, court_data, pure=False, **options)
+            fut = client.submit(_run_chunk_guarded, chunk, court_data, options, pure=False)
             position[fut.key] = i
             futures.append(fut)
         self._futures.extend(futures)

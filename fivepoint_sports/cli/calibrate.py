@@ -5,7 +5,7 @@ from __future__ import annotations
 import re
 import time
 from pathlib import Path
-from typing import Annotated
+from typing import Annotated, Any
 
 import typer
 from rich.markup import escape
@@ -29,6 +29,7 @@ def _is_done(row: dict[str, str | None]) -> bool:
     missing or unreadable is tried again, and the new row follows it."""
     return (re.fullmatch(r"[0-9]+", row.get("frame") or "") is not None
             and list(row.values())[-1] is not None and row.get("status") not in INPUT_ERRORS)
+
 
 def calibrate(
     inputs: Annotated[list[str], typer.Argument(help="Images, folders of images, globs or "
@@ -82,21 +83,10 @@ def calibrate(
     """Calibrate every frame automatically: one CSV row per frame, written as it is done."""
     from contextlib import ExitStack
 
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeRemainingColumn,
-    )
-
-    from ..batch.parallel import ParallelError, ParallelRunner
-    from ..batch.plan import DEFAULT_CHUNK_FRAMES, plan_chunks, total_expected
-    from ..batch.run import InOrder, iter_chunk
-    from ..frames.result import FrameRecord
-    from ..outputs.camera_csv import STD_COLUMNS, CameraCsvWriter, read_camera_csv
-    from ..outputs.debug_sheet import debug_picture
-    from ..register.model import model_lines
+    from ..batch.parallel import ParallelError
+    from ..batch.plan import DEFAULT_CHUNK_FRAMES, plan_chunks
+    from ..batch.run import RunOptions, run_batch
+    from ..outputs.camera_csv import CsvSink
 
     try:
         court_model = load_court(court)
@@ -108,15 +98,7 @@ def calibrate(
     check_output(rrd, "--rrd")
     inputs = expand_inputs(inputs)  # folders listed once (plan_chunks keeps files as they are)
     check_not_an_input([("--csv", csv_path), ("--rrd", rrd)], inputs)
-    done: frozenset[tuple[str, int]] = frozenset()
-    if resume and csv_path.exists():
-        try:
-            done = frozenset((r["source"], int(r["frame"])) for r in read_camera_csv(csv_path)
-                             if _is_done(r))
-        except ValueError as exc:  # names the file
-            raise fail(f"--resume: {exc}") from None
-        except OSError as exc:
-            raise fail(f"--resume: cannot read {str(csv_path)!r} ({exc.strerror})") from None
+    done = _done_frames(csv_path) if resume else frozenset()
     if debug_dir is not None:
         try:
             debug_dir.mkdir(parents=True, exist_ok=True)
@@ -126,112 +108,136 @@ def calibrate(
     if parallel and chunk_frames is None:
         chunk_frames = DEFAULT_CHUNK_FRAMES
     chunks = plan_chunks(inputs, chunk_frames, done)
-    runner = None
-    if parallel:
-        import os
-
-        local = min(workers or os.cpu_count() or 1, max(len(chunks), 1))  # no idle processes
-        runner = ParallelRunner(workers=local, scheduler=scheduler)
-        try:
-            runner.start()
-        except ParallelError as exc:
-            raise fail(str(exc)) from None
-    counts: dict[str, int] = {}
-    bad_inputs = 0
-    failed_chunks = 0
-    extra = ["method", "matched_fraction", "time_ms", *STD_COLUMNS]
-    recording = None
-    total = total_expected(chunks)
-    progress = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
-                        TextColumn("{task.fields[fps]:.1f} frames/s"), TimeRemainingColumn(),
-                        console=err_console, disable=quiet, transient=True)
+    runner = _runner(workers, scheduler, len(chunks)) if parallel else None
+    options = RunOptions(pp, track, fixed_position, debug=debug_dir is not None)
+    progress = _Progress(chunks, quiet)
     try:
         with ExitStack() as stack:
             if runner is not None:
                 stack.enter_context(runner)
             try:  # the CSV first: its errors are the likelier, and leave no recording behind
-                out = stack.enter_context(CameraCsvWriter(csv_path, extra_columns=extra,
-                                                          append=resume))
+                csv_sink = stack.enter_context(CsvSink(csv_path, append=resume))
             except (OSError, ValueError) as exc:  # ValueError: changed since --resume read it
                 raise fail(f"--csv: cannot write {str(csv_path)!r} "
-                            f"({getattr(exc, 'strerror', None) or exc})") from None
-            lost = [c for c in extra if c not in out.columns]
-            if lost:  # an older version's file: its rows go on with its own columns
+                           f"({getattr(exc, 'strerror', None) or exc})") from None
+            if csv_sink.missing:  # an older version's file: its rows go on with its own columns
                 err_console.print(f"[yellow]{escape(str(csv_path))} has no column "
-                                  f"{', '.join(lost)}: the new rows leave them out[/]")
+                                  f"{', '.join(csv_sink.missing)}: the new rows leave them out[/]")
+            sinks: list[Any] = [csv_sink]
             if rrd is not None:
-                from ..outputs.recording import Recording
+                sinks.append(_recording(stack, rrd, court_model, spawn, serve))
+            if debug_dir is not None:
+                from ..outputs.debug_sheet import DebugSheets
 
-                try:
-                    recording = stack.enter_context(Recording(rrd, court_model, spawn=spawn,
-                                                              serve=serve))
-                except (OSError, RuntimeError) as exc:  # rerun reports a file it cannot create
-                    raise fail(f"--rrd: {exc}") from None
-            stack.enter_context(progress)
-            task = progress.add_task("calibrating", total=total, fps=0.0)
-            t_start = time.perf_counter()
-            n_done = 0
-
-            def write(record: FrameRecord) -> None:
-                nonlocal bad_inputs, n_done
-                if record.error:
-                    bad_inputs += 1
-                    counts[record.error] = counts.get(record.error, 0) + 1
-                    err_console.print(f"[yellow]{escape(record.source)}: {record.error}[/]")
-                else:
-                    key = record.method if record.status == "ok" else record.status
-                    counts[key] = counts.get(key, 0) + 1
-                out.write(**record.csv_fields())
-                n_done += 1
-                elapsed = time.perf_counter() - t_start
-                progress.update(task, advance=1, fps=n_done / elapsed if elapsed > 0 else 0.0)
-
-            if runner is None:
-                model = model_lines(court_model)
-                for chunk in chunks:
-                    for frame, result in iter_chunk(
-                            chunk, court_model, model=model, principal_point=pp,
-                            track=track and debug_dir is None, fix_position=fixed_position,
-                            keep_debug=debug_dir is not None):
-                        write(FrameRecord.of(frame, result))
-                        if result is None:
-                            continue
-                        if recording is not None:
-                            recording.log_frame(index=frame.index, time_s=frame.time_s,
-                                                image=frame.image, result=result)
-                        if debug_dir is not None:
-                            debug_picture(debug_dir, frame, result, court_model)
-            else:
-                in_order = InOrder()
-                for outcome in runner.run(chunks, court_model, principal_point=pp,
-                                          track=track, fix_position=fixed_position,
-                                          debug_dir=debug_dir):
-                    if outcome.error is not None:
-                        failed_chunks += 1
-                        err_console.print(f"[red]{escape(outcome.chunk.label)} failed: "
-                                          f"{escape(outcome.error)}[/]")
-                    for record in outcome.records:  # the whole chunk, flushed row by row
-                        write(record)
-                    if recording is not None:
-                        for record in in_order.add(outcome.position, outcome.records):
-                            if not record.error:
-                                recording.log_frame(index=record.frame, time_s=record.time_s,
-                                                    image=None, result=record.result(),
-                                                    image_size=record.image_size)
+                sinks.append(DebugSheets(debug_dir))
+            sinks.append(stack.enter_context(progress))
+            failed_chunks = run_batch(chunks, court_model, sinks, options=options,
+                                      runner=runner, on_failure=progress.chunk_failed)
     except KeyboardInterrupt:
         err_console.print(f"interrupted: every frame done is in {csv_path} (--resume goes on)")
         raise typer.Exit(130) from None
-    except ParallelError as exc:
-        raise fail(f"{exc}; every frame done is in {csv_path} (--resume goes on)") from None
-    except OSError as exc:  # a disk full, a folder gone: the rows written so far stay
+    except (ParallelError, OSError) as exc:  # a disk full, a folder gone: the rows stay
         raise fail(f"{exc}; every frame done is in {csv_path} (--resume goes on)") from None
     if not quiet:
-        summary = ", ".join(f"{k}: {v}" for k, v in sorted(counts.items()))
-        console.print(f"{sum(counts.values())} frames -> {csv_path}"
-                      + (f" ({summary})" if summary else "")
+        counts = progress.summary()
+        console.print(f"{sum(progress.counts.values())} frames -> {csv_path}"
+                      + (f" ({counts})" if counts else "")
                       + (f"; recording in {rrd}" if rrd is not None else ""))
     if failed_chunks:
         err_console.print(f"[red]{failed_chunks} chunk(s) failed: --resume calibrates their "
                           "frames[/]")
-    if bad_inputs or failed_chunks:
+    if progress.bad_inputs or failed_chunks:
         raise typer.Exit(1)
+
+
+def _done_frames(csv_path: Path) -> frozenset[tuple[str, int]]:
+    """The (source, frame) of ``csv_path``'s rows that ``--resume`` skips."""
+    from ..outputs.camera_csv import read_camera_csv
+
+    if not csv_path.exists():
+        return frozenset()
+    try:
+        return frozenset((r["source"], int(r["frame"])) for r in read_camera_csv(csv_path)
+                         if _is_done(r))
+    except ValueError as exc:  # names the file
+        raise fail(f"--resume: {exc}") from None
+    except OSError as exc:
+        raise fail(f"--resume: cannot read {str(csv_path)!r} ({exc.strerror})") from None
+
+
+def _runner(workers: int, scheduler: str | None, n_chunks: int) -> Any:
+    """The started ParallelRunner of a parallel run (no more local processes than chunks)."""
+    import os
+
+    from ..batch.parallel import ParallelError, ParallelRunner
+
+    local = min(workers or os.cpu_count() or 1, max(n_chunks, 1))  # no idle processes
+    runner = ParallelRunner(workers=local, scheduler=scheduler)
+    try:
+        return runner.start()
+    except ParallelError as exc:
+        raise fail(str(exc)) from None
+
+
+def _recording(stack: Any, rrd: Path, court: Any, spawn: bool, serve: bool) -> Any:
+    """The run's rerun recording, entered on ``stack``."""
+    from ..outputs.recording import Recording
+
+    try:
+        return stack.enter_context(Recording(rrd, court, spawn=spawn, serve=serve))
+    except (OSError, RuntimeError) as exc:  # rerun reports a file it cannot create
+        raise fail(f"--rrd: {exc}") from None
+
+
+class _Progress:
+    """The command's own sink: the progress bar, a message per input that gave no frame and
+    per failed chunk, and the counts of the summary."""
+
+    def __init__(self, chunks: list[Any], quiet: bool) -> None:
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            TextColumn,
+            TimeRemainingColumn,
+        )
+
+        from ..batch.plan import total_expected
+
+        self.counts: dict[str, int] = {}
+        self.bad_inputs = 0
+        self._bar = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
+                             TextColumn("{task.fields[fps]:.1f} frames/s"),
+                             TimeRemainingColumn(), console=err_console, disable=quiet,
+                             transient=True)
+        self._total = total_expected(chunks)
+        self._task: Any = None
+        self._done = 0
+        self._start = 0.0
+
+    def __enter__(self) -> _Progress:
+        self._bar.__enter__()
+        self._task = self._bar.add_task("calibrating", total=self._total, fps=0.0)
+        self._start = time.perf_counter()
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        self._bar.__exit__(*exc)
+
+    def write(self, record: Any, image: Any = None) -> None:
+        if record.error:
+            self.bad_inputs += 1
+            err_console.print(f"[yellow]{escape(record.source)}: {record.error}[/]")
+        key = record.error or (record.method if record.status == "ok" else record.status)
+        self.counts[key] = self.counts.get(key, 0) + 1
+        self._done += 1
+        elapsed = time.perf_counter() - self._start
+        self._bar.update(self._task, advance=1,
+                         fps=self._done / elapsed if elapsed > 0 else 0.0)
+
+    def chunk_failed(self, chunk: Any, message: str) -> None:
+        err_console.print(f"[red]{escape(chunk.label)} failed: {escape(message)}[/]")
+
+    def summary(self) -> str:
+        """``method: count, status: count, ...``, sorted."""
+        return ", ".join(f"{k}: {v}" for k, v in sorted(self.counts.items()))

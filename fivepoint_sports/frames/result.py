@@ -53,16 +53,17 @@ class FrameResult:
 
 @dataclass
 class FrameRecord:
-    """A frame's CSV row as plain, picklable data (what a worker sends back), with what the
-    recording needs besides the image. ``error`` is set (``missing``, ``unreadable``, ...)
-    for an input that could not be read; ``camera`` is :meth:`Camera.to_dict`."""
+    """A frame's CSV row and what the other outputs need besides the image, as plain picklable
+    data (what a worker sends back). ``error`` is set (``missing``, ``unreadable``, ...) for an
+    input that could not be read; ``debug_sheet`` the JPEG of the frame's debug sheet, in a run
+    that draws them (:mod:`fivepoint_sports.outputs.debug_sheet`)."""
 
     source: str
     frame: int
     time_s: float | None
     status: str
     error: str = ""
-    camera: dict[str, Any] | None = None
+    camera: Camera | None = None
     method: str = ""
     reproj_rms_px: float | None = None
     n_points: int = 0
@@ -72,41 +73,16 @@ class FrameRecord:
     reference_points: dict[str, tuple[float, float]] = field(default_factory=dict)
     image_size: tuple[int, int] | None = None
     std: dict[str, float] = field(default_factory=dict)
+    debug_sheet: bytes | None = field(default=None, repr=False)
 
     @classmethod
     def of(cls, frame: Frame, result: FrameResult | None) -> FrameRecord:
+        """The record of a frame and its calibration (None for an input that gave no image)."""
         if result is None:
             return cls(frame.source, frame.index, frame.time_s, frame.error, frame.error)
         size = None if frame.image is None else (frame.image.shape[1], frame.image.shape[0])
-        return cls(frame.source, frame.index, frame.time_s, result.status, "",
-                   None if result.camera is None else result.camera.to_dict(), result.method,
-                   result.reproj_rms_px, result.n_points, round(result.matched_fraction, 4),
-                   round(1e3 * result.time_s, 1), dict(result.keypoints),
-                   dict(result.reference_points), size, dict(result.std))
-
-    def camera_object(self) -> Camera | None:
-        """The camera, bit for bit the one calibrated."""
-        d = self.camera
-        if d is None:
-            return None
-        return Camera.trusted(d["focal_px"], np.array(d["R"], dtype=float),
-                              np.array(d["centre"], dtype=float),
-                              np.array(d["principal_point"], dtype=float))
-
-    def result(self) -> FrameResult:
-        """A FrameResult without the debug evidence, e.g. for the recording."""
-        return FrameResult(self.status, self.camera_object(), self.method, dict(self.keypoints),
-                           dict(self.reference_points), self.reproj_rms_px,
-                           self.matched_fraction, self.time_ms / 1e3, std=dict(self.std))
-
-    def csv_fields(self) -> dict[str, Any]:
-        """Keyword arguments of :meth:`CameraCsvWriter.write
-        <fivepoint_sports.outputs.camera_csv.CameraCsvWriter.write>` (extra columns ``method``,
-        ``matched_fraction``, ``time_ms`` and the :data:`STD_COLUMNS`)."""
-        if self.error:
-            return {"source": self.source, "frame": self.frame, "status": self.error}
-        return {"source": self.source, "frame": self.frame, "time_s": self.time_s,
-                "status": self.status, "camera": self.camera_object(),
-                "reproj_rms_px": self.reproj_rms_px, "n_points": self.n_points,
-                "method": self.method, "matched_fraction": self.matched_fraction,
-                "time_ms": self.time_ms, **{f"std_{k}": v for k, v in self.std.items()}}
+        return cls(frame.source, frame.index, frame.time_s, result.status, "", result.camera,
+                   result.method, result.reproj_rms_px, result.n_points,
+                   round(result.matched_fraction, 4), round(1e3 * result.time_s, 1),
+                   dict(result.keypoints), dict(result.reference_points), size,
+                   dict(result.std))

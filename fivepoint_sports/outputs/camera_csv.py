@@ -9,12 +9,15 @@ import time
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from types import TracebackType
-from typing import IO, Any
+from typing import IO, TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..camera import Camera
 from ..solve.covariance import STD_NAMES
+
+if TYPE_CHECKING:  # a record is only read here
+    from ..frames.result import FrameRecord
 
 #: the fixed columns, in this order; more may follow
 CSV_COLUMNS = (
@@ -23,10 +26,11 @@ CSV_COLUMNS = (
     "h11", "h12", "h13", "h21", "h22", "h23", "h31", "h32", "h33",
 )
 
-# -- rows as plain data ----------------------------------------------------------------------------
-#: the CSV's columns of the standard deviations (FrameResult.std): focal (px), centre (m),
-#: pan, tilt and roll (deg)
+#: the columns of the standard deviations (``FrameRecord.std``): focal (px), centre (m), pan,
+#: tilt and roll (deg)
 STD_COLUMNS = tuple(f"std_{name}" for name in STD_NAMES)
+#: the columns a calibration run writes after :data:`CSV_COLUMNS`, in CONVENTIONS.md's order
+RUN_COLUMNS = ("method", "matched_fraction", "time_ms", *STD_COLUMNS)
 
 
 def _fmt(value: Any) -> str:
@@ -183,3 +187,41 @@ def read_camera_csv(path: str | Path) -> list[dict[str, str]]:
             return list(reader)
     except (ValueError, csv.Error) as exc:  # UnicodeDecodeError is a ValueError
         raise ValueError(f"{path}: {exc}") from None
+
+
+def record_fields(record: FrameRecord) -> dict[str, Any]:
+    """A calibration run's row of a frame: the keyword arguments of
+    :meth:`CameraCsvWriter.write` (:data:`RUN_COLUMNS` after the fixed ones)."""
+    if record.error:
+        return {"source": record.source, "frame": record.frame, "status": record.error}
+    return {"source": record.source, "frame": record.frame, "time_s": record.time_s,
+            "status": record.status, "camera": record.camera,
+            "reproj_rms_px": record.reproj_rms_px, "n_points": record.n_points,
+            "method": record.method, "matched_fraction": record.matched_fraction,
+            "time_ms": record.time_ms, **{f"std_{k}": v for k, v in record.std.items()}}
+
+
+class CsvSink:
+    """The camera CSV of a calibration run, as a sink of its records: one row per
+    :class:`~fivepoint_sports.frames.result.FrameRecord`, flushed as it is written
+    (:class:`CameraCsvWriter`). With ``append``, an existing camera CSV goes on with its own
+    columns (:attr:`missing` names the run's that an older version's file lacks)."""
+
+    def __init__(self, path: str | Path, append: bool = False) -> None:
+        self._writer = CameraCsvWriter(path, extra_columns=RUN_COLUMNS, append=append)
+
+    def __enter__(self) -> CsvSink:
+        self._writer.__enter__()
+        return self
+
+    def __exit__(self, exc_type: type[BaseException] | None, exc: BaseException | None,
+                 tb: TracebackType | None) -> None:
+        self._writer.__exit__(exc_type, exc, tb)
+
+    @property
+    def missing(self) -> list[str]:
+        """The run's columns the file has not (an older version's file appended to)."""
+        return [c for c in RUN_COLUMNS if c not in self._writer.columns]
+
+    def write(self, record: FrameRecord, image: np.ndarray | None = None) -> None:
+        self._writer.write(**record_fields(record))

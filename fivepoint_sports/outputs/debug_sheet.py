@@ -9,10 +9,9 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from ..batch.sources import Frame
 from ..camera import Camera, resized_points
 from ..courts.model import Court
-from ..frames.result import FrameResult
+from ..frames.result import FrameRecord, FrameResult
 from ..frames.working_size import to_working_size
 
 FAMILY_COLOURS = ((0, 0, 255), (255, 128, 0), (0, 220, 255))  # BGR: red, blue, yellow
@@ -101,12 +100,33 @@ def draw_debug(image: np.ndarray, result, court: Court) -> np.ndarray:
     return np.vstack([np.hstack([a, b]), np.hstack([c, d])])
 
 
-def debug_picture(debug_dir: str | Path, frame: Frame, result: FrameResult,
-                  court: Court) -> Path:
-    """Write the debug sheet of a frame (``<stem>[_<frame>].jpg``) and return its path; an
-    OSError where it cannot be written (``cv2.imwrite`` only returns False)."""
-    stem = Path(frame.source).stem + (f"_{frame.index:06d}" if frame.index else "")
-    path = Path(debug_dir) / f"{stem}.jpg"
-    if not cv2.imwrite(str(path), draw_debug(frame.image, result, court)):
-        raise OSError(f"cannot write the debug picture {str(path)!r}")
-    return path
+def debug_sheet_jpeg(image: np.ndarray, result: FrameResult, court: Court) -> bytes:
+    """The debug sheet of a frame calibrated with ``keep_debug``, as JPEG bytes (what a worker
+    puts in the frame's record)."""
+    ok, jpeg = cv2.imencode(".jpg", draw_debug(image, result, court))
+    if not ok:
+        raise ValueError("cannot encode the debug sheet as JPEG")
+    return jpeg.tobytes()
+
+
+class DebugSheets:
+    """The debug sheets of a run, as a sink of its records: each record's ``debug_sheet``
+    written to ``folder/<stem>[_<frame>].jpg``; an OSError where one cannot be written."""
+
+    def __init__(self, folder: str | Path) -> None:
+        self.folder = Path(folder)
+
+    def path(self, source: str, frame: int) -> Path:
+        """Where the sheet of ``frame`` of ``source`` goes."""
+        stem = Path(source).stem + (f"_{frame:06d}" if frame else "")
+        return self.folder / f"{stem}.jpg"
+
+    def write(self, record: FrameRecord, image: np.ndarray | None = None) -> None:
+        if record.debug_sheet is None:
+            return
+        path = self.path(record.source, record.frame)
+        try:
+            path.write_bytes(record.debug_sheet)
+        except OSError as exc:
+            raise OSError(f"cannot write the debug picture {str(path)!r} "
+                          f"({exc.strerror or exc})") from None

@@ -48,7 +48,7 @@ import sys
 import warnings
 from pathlib import Path
 from types import TracebackType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 from urllib.parse import quote
 
 import numpy as np
@@ -60,6 +60,9 @@ from ..courts.model import Court
 from ..solve.covariance import STD_NAMES
 from .construction import chen_geometry, ground_footprint, line_through
 from .viewer import grpc_url, port_open, stop_process_group, wait_for_port
+
+if TYPE_CHECKING:  # a record is only read here
+    from ..frames.result import FrameRecord
 
 # -- entity paths (CONVENTIONS.md: fixed) -----------------------------------------------------
 BIRDSEYE_COURT = "birdseye/court"
@@ -356,14 +359,20 @@ class Recording:
                     static=True)
 
     # -- per frame ----------------------------------------------------------------------------
+    def write(self, record: FrameRecord, image: np.ndarray | None = None) -> None:
+        """Log a run's frame from its record (a sink of the run, as the CSV is); an input that
+        gave no frame is not logged."""
+        if not record.error:
+            self.log_frame(record.frame, record.time_s, image, record, record.image_size)
+
     def log_frame(self, index: int, time_s: float | None = None, image: np.ndarray | None = None,
                   result: Any = None, image_size: tuple[int, int] | None = None) -> None:
         """Log one frame at ``frame = index`` (and ``time = time_s`` seconds when given).
 
         ``image`` is the frame, BGR (H, W, 3) or grey (H, W) uint8, or ``None``; ``result`` a
-        :class:`~fivepoint_sports.frames.result.FrameResult` (or anything with its ``status``,
-        ``camera``, ``keypoints``, ``reference_points`` and ``reproj_rms_px``, and optionally
-        ``std``), or ``None``.
+        :class:`~fivepoint_sports.frames.result.FrameResult` or ``FrameRecord`` (anything with
+        their ``status``, ``camera``, ``keypoints``, ``reference_points`` and ``reproj_rms_px``,
+        and optionally ``std``), or ``None``.
         A frame is drawn as calibrated when its status is ``ok`` and it has a camera; otherwise
         only the image (and the status) is logged and the per-frame geometry is cleared.
         ``image_size`` (w, h) is only needed without an image (default: twice the principal
