@@ -1,7 +1,26 @@
-"""fivepoint-sports: broadcast camera calibration from court points (Chen 2016)."""
+"""fivepoint-sports: sports-broadcast camera calibration from a single frame (Chen 2016).
 
+The public API, flat (``from fivepoint_sports import ...``):
+
+- from points: :func:`solve_five_point` (Chen's closed form), :func:`solve_five_point_batch`,
+  :func:`refine` (bundle adjustment), :func:`calibrate_points` (any correspondences, error bars);
+- the camera and courts: :class:`Camera`, :func:`load_court`, :func:`list_courts`, :class:`Court`;
+- from images: :func:`calibrate_image` (one frame), :class:`Tracker` (a clip's frames in order),
+  :func:`calibrate_inputs` (every frame of images, folders and videos);
+- outputs: :func:`read_camera_csv` and :class:`CameraCsvWriter` (the CSV of CONVENTIONS.md),
+  :class:`Recording` (rerun);
+- synthetic broadcasts with their truth: :func:`render_clip`, :func:`render_frame`.
+
+The names from images on are imported when first used (OpenCV, rerun and the renderer are not
+loaded by ``import fivepoint_sports``).
+"""
+
+from __future__ import annotations
+
+import importlib
 from importlib.metadata import PackageNotFoundError
 from importlib.metadata import version as _package_version
+from typing import TYPE_CHECKING, Any
 
 from .camera import Camera, angles_from_rotation, rotation_from_angles
 from .courts.loader import list_courts, load_court
@@ -11,24 +30,69 @@ from .solve.five_point import CameraBatch, solve_five_point, solve_five_point_ba
 from .solve.from_points import CalibrationResult, calibrate_points
 from .solve.refine import refine
 
+if TYPE_CHECKING:
+    from .batch.run import calibrate_inputs
+    from .frames.cold import calibrate_image
+    from .frames.result import FrameResult
+    from .frames.tracking import Tracker
+    from .outputs.camera_csv import CameraCsvWriter, read_camera_csv
+    from .outputs.recording import Recording
+    from .synth.clip import render_clip
+    from .synth.renderer import render_frame
+
 try:
     __version__ = _package_version("fivepoint-sports")
 except PackageNotFoundError:  # run from a checkout that is not installed
     __version__ = "0+unknown"
 
+#: the public names imported on first use, and their modules
+_LAZY = {
+    "calibrate_image": "frames.cold",
+    "FrameResult": "frames.result",
+    "Tracker": "frames.tracking",
+    "calibrate_inputs": "batch.run",
+    "read_camera_csv": "outputs.camera_csv",
+    "CameraCsvWriter": "outputs.camera_csv",
+    "Recording": "outputs.recording",
+    "render_clip": "synth.clip",
+    "render_frame": "synth.renderer",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(_LAZY))
+
+
 __all__ = [
     "CalibrationResult",
     "Camera",
     "CameraBatch",
+    "CameraCsvWriter",
     "Court",
     "CourtFileError",
     "DegenerateConfigurationError",
+    "FrameResult",
+    "Recording",
+    "Tracker",
     "__version__",
     "angles_from_rotation",
+    "calibrate_image",
+    "calibrate_inputs",
     "calibrate_points",
     "list_courts",
     "load_court",
+    "read_camera_csv",
     "refine",
+    "render_clip",
+    "render_frame",
     "rotation_from_angles",
     "solve_five_point",
     "solve_five_point_batch",

@@ -1,4 +1,4 @@
-# basketball: truth points of frame 0 of a rendered broadcast (fivepoint_sports.render.make_points_sample('basketball', seed=3));
+# basketball: truth points of frame 0 of a rendered broadcast (fivepoint_sports.synth.clip.make_points_sample('basketball', seed=3));
 # camera 'main'; visible named points only, pixels rounded to 0.01.
 court: basketball
 image_size: [1280, 720]

@@ -1,4 +1,4 @@
-# tennis: truth points of frame 0 of a rendered broadcast (fivepoint_sports.render.make_points_sample('tennis', seed=3));
+# tennis: truth points of frame 0 of a rendered broadcast (fivepoint_sports.synth.clip.make_points_sample('tennis', seed=3));
 # camera 'main'; visible named points only, pixels rounded to 0.01.
 court: tennis
 image_size: [1280, 720]
