@@ -33,7 +33,7 @@ from fivepoint_sports.lab.evaluation import (
 SIZE = (1280, 720)
 PP = (640.0, 360.0)
 L, W = 105.0, 68.0
-WC14 = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "wc14"
+WC14 = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "wc14"
 
 
 def broadcast() -> Camera:
@@ -257,7 +257,7 @@ def _benchmark_module():
 
     if "real_data_bench" in sys.modules:
         return sys.modules["real_data_bench"]
-    path = Path(__file__).resolve().parents[1] / "benchmarks" / "real_data.py"
+    path = Path(__file__).resolve().parents[2] / "benchmarks" / "real_data.py"
     spec = importlib.util.spec_from_file_location("real_data_bench", path)
     module = importlib.util.module_from_spec(spec)
     sys.modules["real_data_bench"] = module  # dataclasses look their module up there

@@ -17,7 +17,7 @@ from fivepoint_sports.frames.tracking import Tracker, is_cut
 from fivepoint_sports.outputs.camera_csv import camera_from_row, read_camera_csv
 from fivepoint_sports.synth.clip import render_clip
 
-SAMPLE = Path(__file__).resolve().parents[1] / "samples" / "tennis_broadcast.mp4"
+SAMPLE = Path(__file__).resolve().parents[2] / "samples" / "tennis_broadcast.mp4"
 
 
 @pytest.fixture(scope="module")

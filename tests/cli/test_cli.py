@@ -165,7 +165,7 @@ def test_courts_unknown_and_malformed(tmp_path: Path) -> None:
     assert "futsal.yaml" in result.output and "description" in result.output
 
 
-SAMPLE_FRAME = Path(__file__).resolve().parents[1] / "samples" / "soccer_frame.jpg"
+SAMPLE_FRAME = Path(__file__).resolve().parents[2] / "samples" / "soccer_frame.jpg"
 
 
 @pytest.mark.parametrize(
