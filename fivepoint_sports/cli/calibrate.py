@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import re
 import time
+from contextlib import ExitStack
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -12,6 +13,7 @@ from rich.markup import escape
 
 from ..batch.sources import INPUT_ERRORS, expand_inputs
 from ..courts.loader import load_court
+from ..courts.model import Court
 from ..errors import CourtFileError
 from .common import (
     check_not_an_input,
@@ -81,12 +83,9 @@ def calibrate(
     quiet: Annotated[bool, typer.Option(help="No progress or summary.")] = False,
 ) -> None:
     """Calibrate every frame automatically: one CSV row per frame, written as it is done."""
-    from contextlib import ExitStack
-
     from ..batch.parallel import ParallelError
     from ..batch.plan import DEFAULT_CHUNK_FRAMES, plan_chunks
     from ..batch.run import RunOptions, run_batch
-    from ..outputs.camera_csv import CsvSink
 
     try:
         court_model = load_court(court)
@@ -115,21 +114,8 @@ def calibrate(
         with ExitStack() as stack:
             if runner is not None:
                 stack.enter_context(runner)
-            try:  # the CSV first: its errors are the likelier, and leave no recording behind
-                csv_sink = stack.enter_context(CsvSink(csv_path, append=resume))
-            except (OSError, ValueError) as exc:  # ValueError: changed since --resume read it
-                raise fail(f"--csv: cannot write {str(csv_path)!r} "
-                           f"({getattr(exc, 'strerror', None) or exc})") from None
-            if csv_sink.missing:  # an older version's file: its rows go on with its own columns
-                err_console.print(f"[yellow]{escape(str(csv_path))} has no column "
-                                  f"{', '.join(csv_sink.missing)}: the new rows leave them out[/]")
-            sinks: list[Any] = [csv_sink]
-            if rrd is not None:
-                sinks.append(_recording(stack, rrd, court_model, spawn, serve))
-            if debug_dir is not None:
-                from ..outputs.debug_sheet import DebugSheets
-
-                sinks.append(DebugSheets(debug_dir))
+            sinks = _open_sinks(stack, csv_path, resume, rrd, court_model, spawn, serve,
+                                debug_dir)
             sinks.append(stack.enter_context(progress))
             failed_chunks = run_batch(chunks, court_model, sinks, options=options,
                                       runner=runner, on_failure=progress.chunk_failed)
@@ -179,14 +165,33 @@ def _runner(workers: int, scheduler: str | None, n_chunks: int) -> Any:
         raise fail(str(exc)) from None
 
 
-def _recording(stack: Any, rrd: Path, court: Any, spawn: bool, serve: bool) -> Any:
-    """The run's rerun recording, entered on ``stack``."""
-    from ..outputs.recording import Recording
+def _open_sinks(stack: ExitStack, csv_path: Path, resume: bool, rrd: Path | None, court: Court,
+                spawn: bool, serve: bool, debug_dir: Path | None) -> list[Any]:
+    """The run's outputs, entered on ``stack``: the CSV first (its errors are the likelier, and
+    leave no recording behind), the recording, the debug sheets."""
+    from ..outputs.camera_csv import CsvSink
 
     try:
-        return stack.enter_context(Recording(rrd, court, spawn=spawn, serve=serve))
-    except (OSError, RuntimeError) as exc:  # rerun reports a file it cannot create
-        raise fail(f"--rrd: {exc}") from None
+        csv_sink = stack.enter_context(CsvSink(csv_path, append=resume))
+    except (OSError, ValueError) as exc:  # ValueError: changed since --resume read it
+        raise fail(f"--csv: cannot write {str(csv_path)!r} "
+                   f"({getattr(exc, 'strerror', None) or exc})") from None
+    if csv_sink.missing:  # an older version's file: its rows go on with its own columns
+        err_console.print(f"[yellow]{escape(str(csv_path))} has no column "
+                          f"{', '.join(csv_sink.missing)}: the new rows leave them out[/]")
+    sinks: list[Any] = [csv_sink]
+    if rrd is not None:
+        from ..outputs.recording import Recording
+
+        try:
+            sinks.append(stack.enter_context(Recording(rrd, court, spawn=spawn, serve=serve)))
+        except (OSError, RuntimeError) as exc:  # rerun reports a file it cannot create
+            raise fail(f"--rrd: {exc}") from None
+    if debug_dir is not None:
+        from ..outputs.debug_sheet import DebugSheets
+
+        sinks.append(DebugSheets(debug_dir))
+    return sinks
 
 
 class _Progress:

@@ -2,16 +2,40 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
 import cv2
 import numpy as np
 
-from ..courts.model import RGB, Court, paint_outlines
+from ..courts.model import RGB, Court, Surface, paint_outlines
+
+#: fractional bits of OpenCV's sub-pixel drawing
+SHIFT = 4
+#: a label: its text, where it starts (px) and its colour (BGR)
+Label = tuple[str, tuple[int, int], tuple[int, int, int]]
 
 
 def bgr(rgb: RGB) -> tuple[int, int, int]:
     return (int(rgb[2]), int(rgb[1]), int(rgb[0]))
+
+
+@dataclass(frozen=True)
+class _Canvas:
+    """Court metres to diagram pixels: +X right, +Y up, ``px`` pixels a metre, the court's
+    centre at (``half_x``, ``half_y``) metres from the top-left corner."""
+
+    half_x: float
+    half_y: float
+    px: float
+
+    def to_px(self, xy: np.ndarray, fixed: bool = True) -> np.ndarray:
+        """(N, 2) pixels of (N, 2+) court points: fixed point (:data:`SHIFT` bits, int32) for
+        drawing, or float."""
+        xy = np.atleast_2d(np.asarray(xy, dtype=float))[:, :2]
+        uv = np.stack([(xy[:, 0] + self.half_x) * self.px, (self.half_y - xy[:, 1]) * self.px],
+                      axis=1)
+        return np.round(uv * (1 << SHIFT)).astype(np.int32) if fixed else uv
 
 
 def draw_birdseye(
@@ -33,70 +57,80 @@ def draw_birdseye(
     px = px_per_m if px_per_m is not None else 1600.0 / (court.length + 2 * margin_m)
     if px <= 0 or margin_m < 0:
         raise ValueError("px_per_m must be positive and margin_m non-negative")
-    half_x, half_y = court.half_length + margin_m, court.half_width + margin_m
-    w, h = round(2 * half_x * px), round(2 * half_y * px)
-    shift = 4  # fractional bits for sub-pixel drawing
-
-    def to_px(xy: np.ndarray, fixed: bool = True) -> np.ndarray:
-        xy = np.atleast_2d(np.asarray(xy, dtype=float))[:, :2]
-        uv = np.stack([(xy[:, 0] + half_x) * px, (half_y - xy[:, 1]) * px], axis=1)
-        return np.round(uv * (1 << shift)).astype(np.int32) if fixed else uv
-
-    surf = court.surfaces[surface] if surface is not None else court.surface
+    canvas = _Canvas(court.half_length + margin_m, court.half_width + margin_m, px)
+    w, h = round(2 * canvas.half_x * px), round(2 * canvas.half_y * px)
     img = np.empty((h, w, 3), np.uint8)
+    _paint_court(img, court, court.surfaces[surface] if surface is not None else court.surface,
+                 canvas)
+    _draw_objects(img, court, canvas)
+    marked = _mark_points(img, court, canvas)
+    title = f"{court.name}: {court.length:.4g} x {court.width:.4g} m"
+    img = _draw_labels(img, [(title, (8, 20), (20, 20, 20))] + (marked if labels else []))
+    if path is not None and not cv2.imwrite(str(path), img):
+        raise OSError(f"could not write {path}")
+    return img
+
+
+def _paint_court(img: np.ndarray, court: Court, surf: Surface, canvas: _Canvas) -> None:
+    """The surround, the playing area and every line at its painted width (in place)."""
     img[:] = bgr(surf.surround)
     area = np.array([[-1, -1], [1, -1], [1, 1], [-1, 1]]) * [court.half_length, court.half_width]
-    cv2.fillPoly(img, [to_px(area)], bgr(surf.playing), cv2.LINE_AA, shift)
+    cv2.fillPoly(img, [canvas.to_px(area)], bgr(surf.playing), cv2.LINE_AA, SHIFT)
     for line in court.lines:
         colour = bgr(line.colour or court.line_colour)
-        cv2.fillPoly(img, [to_px(p) for p in paint_outlines(line)], colour, cv2.LINE_AA, shift)
-        cv2.polylines(img, [to_px(line.sample(0.1))], False, colour, 1, cv2.LINE_AA, shift)
+        cv2.fillPoly(img, [canvas.to_px(p) for p in paint_outlines(line)], colour, cv2.LINE_AA,
+                     SHIFT)
+        cv2.polylines(img, [canvas.to_px(line.sample(0.1))], False, colour, 1, cv2.LINE_AA,
+                      SHIFT)
+
+
+def _draw_objects(img: np.ndarray, court: Court, canvas: _Canvas) -> None:
+    """The reference objects seen from above: quads' outlines, cylinders' axes at their true
+    thickness, rings (in place)."""
     for obj in court.objects:
         colour = bgr(obj.colour)
         for quad in obj.quads:
-            cv2.polylines(img, [to_px(quad)], True, colour, 1, cv2.LINE_AA, shift)
-        for base, top, radius in obj.cylinders:  # seen from above: the axis, at true thickness
-            (u0, v0), (u1, v1) = to_px(np.stack([base, top]))
-            thickness = max(1, round(2 * radius * px))
-            cv2.line(img, (u0, v0), (u1, v1), colour, thickness, cv2.LINE_AA, shift)
+            cv2.polylines(img, [canvas.to_px(quad)], True, colour, 1, cv2.LINE_AA, SHIFT)
+        for base, top, radius in obj.cylinders:
+            (u0, v0), (u1, v1) = canvas.to_px(np.stack([base, top]))
+            thickness = max(1, round(2 * radius * canvas.px))
+            cv2.line(img, (u0, v0), (u1, v1), colour, thickness, cv2.LINE_AA, SHIFT)
         for centre, radius in obj.rings:
-            c = to_px(centre)[0]
-            cv2.circle(
-                img,
-                (int(c[0]), int(c[1])),
-                round(radius * px * (1 << shift)),
-                colour,
-                2,
-                cv2.LINE_AA,
-                shift,
-            )
-    # markers, then labels on a translucent backing (cv2 5's text width depends on thickness,
-    # so no outlined text)
-    labels_at: list[tuple[str, tuple[int, int], tuple[int, int, int]]] = []
+            c = canvas.to_px(centre)[0]
+            cv2.circle(img, (int(c[0]), int(c[1])), round(radius * canvas.px * (1 << SHIFT)),
+                       colour, 2, cv2.LINE_AA, SHIFT)
+
+
+def _mark_points(img: np.ndarray, court: Court, canvas: _Canvas) -> list[Label]:
+    """Ground keypoints as dots, reference points as crosses (those above one another share
+    one, labelled with each height), in place; returns their labels."""
+    labels: list[Label] = []
     ground_colour, reference_colour = (30, 30, 200), (170, 50, 10)
     for name, p in court.ground_keypoints.items():
-        uv = to_px(np.array(p), False)[0]
+        uv = canvas.to_px(np.array(p), False)[0]
         cv2.circle(img, (int(uv[0]), int(uv[1])), 3, ground_colour, -1, cv2.LINE_AA)
-        labels_at.append((name, (int(uv[0]) + 5, int(uv[1]) - 5), ground_colour))
+        labels.append((name, (int(uv[0]) + 5, int(uv[1]) - 5), ground_colour))
     stacked: dict[tuple[float, float], list[str]] = {}
     for name, (x, y, z) in court.reference_points.items():
         stacked.setdefault((round(x, 3), round(y, 3)), []).append(f"{name} z={z:.2f}")
     for (x, y), names in stacked.items():
-        uv = to_px(np.array([x, y]), False)[0]
+        uv = canvas.to_px(np.array([x, y]), False)[0]
         at = (int(uv[0]), int(uv[1]))
         cv2.drawMarker(img, at, reference_colour, cv2.MARKER_TILTED_CROSS, 9, 2, cv2.LINE_AA)
         for k, label in enumerate(names):
-            labels_at.append((label, (at[0] + 6, at[1] + 4 + 12 * k), reference_colour))
-    title = f"{court.name}: {court.length:.4g} x {court.width:.4g} m"
-    labels_at = [(title, (8, 20), (20, 20, 20))] + (labels_at if labels else [])
+            labels.append((label, (at[0] + 6, at[1] + 4 + 12 * k), reference_colour))
+    return labels
+
+
+def _draw_labels(img: np.ndarray, labels: list[Label]) -> np.ndarray:
+    """The labels on a translucent backing, the first (the title) larger (cv2 5's text width
+    depends on the thickness, so no outlined text)."""
     font, scale = cv2.FONT_HERSHEY_SIMPLEX, 0.35
     backing = img.copy()
-    for k, (label, (u, v), _) in enumerate(labels_at):
+    for k, (label, (u, v), _) in enumerate(labels):
         (tw, th), base = cv2.getTextSize(label, font, 0.6 if k == 0 else scale, 1)
         cv2.rectangle(backing, (u - 2, v - th - 2), (u + tw + 2, v + base), (245, 245, 245), -1)
     img = cv2.addWeighted(backing, 0.6, img, 0.4, 0.0)
-    for k, (label, org, colour) in enumerate(labels_at):
+    for k, (label, org, colour) in enumerate(labels):
         cv2.putText(img, label, org, font, 0.6 if k == 0 else scale, colour, 1, cv2.LINE_AA)
-    if path is not None and not cv2.imwrite(str(path), img):
-        raise OSError(f"could not write {path}")
     return img

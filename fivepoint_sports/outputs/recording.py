@@ -425,14 +425,18 @@ class Recording:
 
     def _log_calibrated(self, log: Any, camera: Camera, result: Any,
                         image_size: tuple[int, int], encoded: Any) -> None:
-        court = self.court
-        w, h = image_size
-        ui = rr.components.Radius.ui_points
-        r = self._point_radius
-
-        # -- image overlays
-        keypoints = dict(getattr(result, "keypoints", {}) or {})
         refs = dict(getattr(result, "reference_points", {}) or {})
+        self._log_image_overlays(log, camera, result, refs, image_size)
+        self._log_construction(log, camera, refs, image_size)
+        self._log_camera(log, camera, image_size, encoded)
+        self._log_plots(log, camera, result)
+
+    def _log_image_overlays(self, log: Any, camera: Camera, result: Any,
+                            refs: dict[str, tuple[float, float]],
+                            image_size: tuple[int, int]) -> None:
+        """The points found, and the court and its objects drawn back with the camera."""
+        ui = rr.components.Radius.ui_points
+        keypoints = dict(getattr(result, "keypoints", {}) or {})
         if keypoints or refs:
             names = list(keypoints) + list(refs)
             uv = np.array([keypoints[n] for n in keypoints] + [refs[n] for n in refs],
@@ -446,7 +450,12 @@ class Recording:
                 strips + obj, radii=ui(1.0),
                 colors=[PROJECTED_COURT_RGB] * len(strips) + [PROJECTED_OBJECT_RGB] * len(obj)))
 
-        # -- bird's-eye: Chen's construction
+    def _log_construction(self, log: Any, camera: Camera,
+                          refs: dict[str, tuple[float, float]],
+                          image_size: tuple[int, int]) -> None:
+        """The bird's-eye view: Chen's construction and the image's footprint."""
+        court = self.court
+        ui = rr.components.Radius.ui_points
         reference = None
         for name, e in refs.items():
             if name in court.keypoints:
@@ -459,7 +468,8 @@ class Recording:
                                          (E_PRIME, "E_prime", E_PRIME_RGB, "E'")):
             p = geo.get(key)
             if p is not None and np.isfinite(p).all():
-                log(path, rr.Points2D([p], labels=[label], colors=colour, radii=r))
+                log(path, rr.Points2D([p], labels=[label], colors=colour,
+                                      radii=self._point_radius))
         seg = line_through([geo["G_prime"], geo["P1"], geo["P0"]])
         if seg is not None:
             log(L2, rr.LineStrips2D([seg], labels=["L2"], colors=L2_RGB, radii=ui(1.5)))
@@ -473,11 +483,15 @@ class Recording:
         if fp is not None:
             log(FOOTPRINT, rr.LineStrips2D([fp], colors=FOOTPRINT_RGB, radii=ui(1.5)))
 
-        # -- 3-D camera.  Our R maps world to camera (x_cam = R (X - C)); rerun's Transform3D on
-        # the camera entity is given parent-from-child, i.e. camera -> world: X = R^T x_cam + C,
-        # so translation C and mat3x3 R^T.  The Pinhole's camera axes are OpenCV's (RDF).
+    def _log_camera(self, log: Any, camera: Camera, image_size: tuple[int, int],
+                    encoded: Any) -> None:
+        """The 3-D camera: its pose and its pinhole (with the frame in the frustum)."""
+        # Our R maps world to camera (x_cam = R (X - C)); rerun's Transform3D on the camera
+        # entity is given parent-from-child, i.e. camera -> world: X = R^T x_cam + C, so
+        # translation C and mat3x3 R^T.  The Pinhole's camera axes are OpenCV's (RDF).
         log(WORLD_CAMERA, rr.Transform3D(translation=camera.centre, mat3x3=camera.R.T,
                                          relation=rr.TransformRelation.ParentFromChild))
+        w, h = image_size
         cx, cy = camera.principal_point
         plane = max(1.0, 0.1 * float(np.linalg.norm(camera.centre)))
         pinhole = rr.Pinhole(focal_length=camera.focal_px, principal_point=(cx, cy), width=w,
@@ -490,7 +504,8 @@ class Recording:
                 self.rec.log(WORLD_PINHOLE, rr.Clear(recursive=False))
             log(WORLD_PINHOLE, pinhole)
 
-        # -- plots
+    def _log_plots(self, log: Any, camera: Camera, result: Any) -> None:
+        """The scalars over time: focal, angles, reprojection error and the error bars."""
         pan, tilt, roll = camera.angles_deg
         rms = getattr(result, "reproj_rms_px", None)
         values = {"focal_px": camera.focal_px, "pan_deg": pan, "tilt_deg": tilt,
