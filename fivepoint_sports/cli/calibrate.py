@@ -33,49 +33,53 @@ def _is_done(row: dict[str, str | None]) -> bool:
             and list(row.values())[-1] is not None and row.get("status") not in INPUT_ERRORS)
 
 
+# the options of ``calibrate`` whose help takes more than a line
+Inputs = Annotated[list[str], typer.Argument(help="Images, folders of images, globs or videos.")]
+CsvPath = Annotated[Path, typer.Option("--csv", help="Camera per frame (CONVENTIONS.md columns).",
+                                       dir_okay=False)]
+RrdPath = Annotated[Path | None, typer.Option(
+    "--rrd", help="Rerun recording of every frame: the bird's-eye view, the image, the 3-D "
+                  "camera, plots. In a parallel run the frames are logged by this process as "
+                  "their chunks finish, in order, without the image.", dir_okay=False)]
+Resume = Annotated[bool, typer.Option(
+    help="Continue an interrupted run: keep the CSV's rows and calibrate only the frames "
+         "missing (and the inputs that were missing or unreadable: their new rows follow the "
+         "old).")]
+Track = Annotated[bool, typer.Option(help="Track from frame to frame within a clip (cold "
+                                          "detection after cuts).")]
+FixedPosition = Annotated[bool, typer.Option(help="Within a shot, fix the camera's position "
+                                                  "once its frames agree on it.")]
+DebugDir = Annotated[Path | None, typer.Option(
+    help="Write a picture per frame showing the line pixels, lines, fitted court and points "
+         "(every frame cold).", file_okay=False)]
+PrincipalPoint = Annotated[str | None, typer.Option(help="cx,cy in pixels (default: the image "
+                                                         "centre).")]
+Workers = Annotated[int, typer.Option(min=0, help="Local processes calibrating clips and "
+                                                  "chunks of clips at once; 1: in this process; "
+                                                  "0: one per CPU core.")]
+ChunkFrames = Annotated[int | None, typer.Option(
+    min=0, help="Frames (or images of a folder) per parallel task, default 500; 0: whole "
+                "clips. Tracking starts cold at each chunk. Given to a serial run, it chunks the "
+                "same way (and gives the same rows as a parallel run).")]
+Scheduler = Annotated[str | None, typer.Option(
+    help="tcp://HOST:PORT of a Dask distributed scheduler: run the chunks on its cluster "
+         "instead of --workers (needs the distributed package, the `dask` extra; the workers "
+         "must read the inputs at the same absolute paths).")]
+
+
 def calibrate(
-    inputs: Annotated[list[str], typer.Argument(help="Images, folders of images, globs or "
-                                                     "videos.")],
+    inputs: Inputs,
     court: Annotated[str, typer.Option(help="Court name or YAML path.")],
-    csv_path: Annotated[Path, typer.Option("--csv", help="Camera per frame (CONVENTIONS.md "
-                                                         "columns).", dir_okay=False)],
-    rrd: Annotated[Path | None, typer.Option(help="Rerun recording of every frame: the "
-                                                  "bird's-eye view, the image, the 3-D camera, "
-                                                  "plots. In a parallel run the frames are "
-                                                  "logged by this process as their chunks "
-                                                  "finish, in order, without the image.",
-                                             dir_okay=False)] = None,
-    resume: Annotated[bool, typer.Option(help="Continue an interrupted run: keep the CSV's "
-                                              "rows and calibrate only the frames missing "
-                                              "(and the inputs that were missing or "
-                                              "unreadable: their new rows follow the old).")
-                      ] = False,
-    track: Annotated[bool, typer.Option(help="Track from frame to frame within a clip (cold "
-                                             "detection after cuts).")] = True,
-    fixed_position: Annotated[bool, typer.Option(help="Within a shot, fix the camera's "
-                                                      "position once its frames agree on it.")
-                              ] = True,
-    debug_dir: Annotated[Path | None, typer.Option(help="Write a picture per frame showing the "
-                                                        "line pixels, lines, fitted court and "
-                                                        "points (every frame cold).",
-                                                   file_okay=False)] = None,
-    principal_point: Annotated[str | None, typer.Option(help="cx,cy in pixels (default: the "
-                                                             "image centre).")] = None,
-    workers: Annotated[int, typer.Option(min=0, help="Local processes calibrating clips and "
-                                                     "chunks of clips at once; 1: in this "
-                                                     "process; 0: one per CPU core.")] = 1,
-    chunk_frames: Annotated[int | None, typer.Option(
-        min=0, help="Frames (or images of a folder) per parallel task, default 500; 0: "
-                    "whole clips. Tracking starts cold at each "
-                    "chunk. Given to a serial run, it chunks the same way (and gives the same "
-                    "rows as a parallel run).")] = None,
-    scheduler: Annotated[str | None, typer.Option(help="tcp://HOST:PORT of a Dask distributed "
-                                                       "scheduler: run the chunks on its "
-                                                       "cluster instead of --workers (needs the "
-                                                       "distributed package, the `dask` extra; "
-                                                       "the workers must "
-                                                       "read the inputs at the same absolute "
-                                                       "paths).")] = None,
+    csv_path: CsvPath,
+    rrd: RrdPath = None,
+    resume: Resume = False,
+    track: Track = True,
+    fixed_position: FixedPosition = True,
+    debug_dir: DebugDir = None,
+    principal_point: PrincipalPoint = None,
+    workers: Workers = 1,
+    chunk_frames: ChunkFrames = None,
+    scheduler: Scheduler = None,
     spawn: Annotated[bool, typer.Option(help="Open a rerun viewer, where one is available.")
                      ] = False,
     serve: Annotated[bool, typer.Option(help="Serve the rerun web viewer on localhost.")
