@@ -22,6 +22,7 @@ import numpy as np
 from ..camera import Camera
 from ..courts.model import Court
 from .lines import fit_line
+from .pixels import to_gray
 from .ridge import LineEvidence
 
 #: a feature must project at least this long (px) to be measured
@@ -164,8 +165,7 @@ def free_end(gray: np.ndarray, feature: FittedFeature, at_end: int) -> np.ndarra
 
 def smoothed_gray(image: np.ndarray) -> np.ndarray:
     """The float32 grey image the feature search samples."""
-    gray = image if image.ndim == 2 else cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
-    return cv2.GaussianBlur(gray.astype(np.float32), (0, 0), 0.8)
+    return cv2.GaussianBlur(to_gray(image), (0, 0), 0.8)
 
 
 def fit_features(gray: np.ndarray, camera: Camera, court: Court) -> list[FittedFeature]:

@@ -19,7 +19,7 @@ from typing import Any
 import cv2
 import numpy as np
 
-from ..camera import Camera, resized_pixels
+from ..camera import Camera
 from ..courts.model import Court
 from ..detect.ellipses import ImageEllipse, detect_ellipses
 from ..detect.lines import LOOKS, ImageLine, detect_lines
@@ -35,7 +35,7 @@ from ..solve.from_points import calibrate_points
 from ..solve.refine import refine_point_to_line
 from .line_fit import confirmed_keypoints, line_fit_std, residual_rms
 from .result import FrameResult
-from .working_size import frame_principal_point, to_frame_pixels, to_working_size, working_scale
+from .working_size import at_working_size, to_frame_pixels
 
 #: playing-surface colours tried, most common first (``surface_mask``'s rank): when the first
 #: gives no court fit, the next ones are, and the fit with the highest matched fraction is
@@ -120,11 +120,9 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
     """
     image = _check_image(image)
     t0 = time.perf_counter()
-    pp = frame_principal_point(image.shape, principal_point)
-    scale = working_scale(image.shape)
+    scale = 1.0  # (where the frame cannot even be resized, there is nothing to map back)
     try:
-        if scale != 1.0:
-            image, pp = to_working_size(image, scale), resized_pixels(pp, scale)
+        image, pp, scale = at_working_size(image, principal_point)
         result = _calibrate(image, court, pp, model, find_reference, keep_debug)
     except (cv2.error, np.linalg.LinAlgError, FloatingPointError) as exc:
         # a numerical dead end in some corner of the search is a failed frame, not a crash

@@ -18,8 +18,9 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from ..camera import Camera, resized_pixels
+from ..camera import Camera
 from ..courts.model import Court
+from ..detect.pixels import to_gray
 from ..errors import DegenerateConfigurationError
 from ..register.matching import LineMatches, across, profile_peaks, project_samples
 from ..register.model import ModelLines, model_lines
@@ -27,7 +28,7 @@ from ..solve.refine import refine_point_to_line
 from .cold import calibrate_image
 from .line_fit import confirmed_keypoints, line_fit_std, residual_rms
 from .result import FrameResult
-from .working_size import frame_principal_point, to_frame_pixels, to_working_size, working_scale
+from .working_size import at_working_size, to_frame_pixels
 
 #: searches (px) of the tracking refinement, wide to narrow
 TRACK_SCHEDULE = (10.0, 5.0, 3.0)
@@ -115,13 +116,8 @@ class Tracker:
     def step(self, image: np.ndarray) -> FrameResult:
         t0 = time.perf_counter()
         # tracked at the size the cold detector works at (its search distances are pixels)
-        scale = working_scale(image.shape)
-        # the frame's centre, mapped to the working size, maps back to itself
-        self._pp = resized_pixels(frame_principal_point(image.shape, self.principal_point), scale)
-        if scale != 1.0:
-            image = to_working_size(image, scale)
-        gray = image if image.ndim == 2 else cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
-        gray = gray.astype(np.float32)
+        image, self._pp, scale = at_working_size(image, self.principal_point)
+        gray = to_gray(image)
         thumb = _thumbnail(gray)
         cut = is_cut(self._thumb, thumb)
         self._thumb = thumb

@@ -10,7 +10,7 @@ from typing import Any
 import cv2
 import numpy as np
 
-from ..camera import resized_points
+from ..camera import resized_pixels, resized_points
 from .result import FrameResult
 
 #: the frame size (px) the pixel scales of the detector and the search (ridge widths, match,
@@ -50,6 +50,17 @@ def to_working_size(image: np.ndarray, scale: float) -> np.ndarray:
     """The frame resized by ``scale`` (INTER_AREA down, INTER_CUBIC up)."""
     return cv2.resize(image, None, fx=scale, fy=scale,
                       interpolation=cv2.INTER_AREA if scale < 1 else cv2.INTER_CUBIC)
+
+
+def at_working_size(image: np.ndarray, principal_point: Any = None,
+                    ) -> tuple[np.ndarray, np.ndarray, float]:
+    """The frame as it is calibrated: resized to the working size where it must be
+    (:func:`working_scale`), with its principal point there (default: the frame's centre, which
+    maps to the resized frame's centre) and the scale (1: as it is). :func:`to_frame_pixels`
+    maps its result back."""
+    scale = working_scale(image.shape)
+    pp = resized_pixels(frame_principal_point(image.shape, principal_point), scale)
+    return (image if scale == 1.0 else to_working_size(image, scale)), pp, scale
 
 
 def to_frame_pixels(result: FrameResult, scale: float, keep_debug: bool = False) -> None:
