@@ -1,4 +1,6 @@
-"""Per-frame camera CSV (CONVENTIONS.md): fixed base columns, room for more, flushed per row."""
+"""The per-frame camera CSV of CONVENTIONS.md, which this module owns column by column: the fixed
+columns (:data:`CSV_COLUMNS`), those a calibration run writes after them (:data:`RUN_COLUMNS`),
+the writer (flushed per row), the run's sink (:class:`CsvSink`) and the reader."""
 
 from __future__ import annotations
 
