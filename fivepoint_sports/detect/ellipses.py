@@ -200,21 +200,48 @@ def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float
     wins, if it is the ellipse of a circle a broadcast camera sees (:data:`ELLIPSE_MIN_RATIO`)
     and its pixels run round it (:data:`ELLIPSE_MIN_COVERAGE`)."""
     h, w = evidence.shape
-    free_mask = evidence.pixels.copy()
-    for ln in lines:  # long straight lines (not the circle's own pieces)
-        long = np.linalg.norm(np.diff(ln.endpoints, axis=0)) >= ELLIPSE_ERASE_LENGTH * w
-        if long and ln.straight:
-            e = ln.endpoints.astype(int)
-            cv2.line(free_mask.view(np.uint8), tuple(e[0]), tuple(e[1]), 0, 7)
-    grown = cv2.dilate(free_mask.astype(np.uint8), np.ones((3, 3), np.uint8))
-    n, labels, stats, _ = cv2.connectedComponentsWithStats(grown, connectivity=8)
+    free_mask = _without_long_lines(evidence.pixels, lines, w)
     ys, xs = mask_nonzero(free_mask)
     pts = np.column_stack([xs, ys]).astype(np.float64)
     normals = evidence.normal[ys, xs].astype(np.float64)
     if len(pts) < 50:
         return None
+    arcs = _longest_arcs(free_mask, ys, xs, pts, max_candidates)
+    candidates = _candidate_sets(pts, normals, arcs, tol_px)
+    # a first count for every candidate at the widest tolerance; only the best are refitted
+    fits = [cv2.fitEllipse(c.astype(np.float32)) for c in candidates if len(c) >= 5]
+    fits = [f for f in fits if _plausible_ellipse(f, (w, h))]
+    if not fits:
+        return None
+    best, best_count = _best_refit(fits, pts, normals, tol_px, (w, h))
+    if best is None:
+        return None
+    return ImageEllipse(_conic_from_params(best), best_count, best)
+
+
+def _without_long_lines(pixels: np.ndarray, lines: list[ImageLine], w: int) -> np.ndarray:
+    """The line pixels (H, W) bool less the long straight lines' (at least
+    :data:`ELLIPSE_ERASE_LENGTH` of the width ``w``), drawn out 7 px wide: what is left holds
+    the circles' arcs, and the short straight pieces a circle's flat top passes for."""
+    free_mask = pixels.copy()
+    for ln in lines:  # long straight lines (not the circle's own pieces)
+        long = np.linalg.norm(np.diff(ln.endpoints, axis=0)) >= ELLIPSE_ERASE_LENGTH * w
+        if long and ln.straight:
+            e = ln.endpoints.astype(int)
+            cv2.line(free_mask.view(np.uint8), tuple(e[0]), tuple(e[1]), 0, 7)
+    return free_mask
+
+
+def _longest_arcs(free_mask: np.ndarray, ys: np.ndarray, xs: np.ndarray, pts: np.ndarray,
+                  max_candidates: int) -> list[np.ndarray]:
+    """Indices into ``pts`` (N, 2) (the pixels ``ys``, ``xs`` (N,) of ``free_mask`` (H, W))
+    of the ``max_candidates`` largest long, curved arcs, largest first: connected components
+    (after a 3 x 3 dilation, which bridges one-pixel gaps) of at least 40 pixels whose
+    bounding box is not small (4 % of the width); each (M,)."""
+    w = free_mask.shape[1]
+    grown = cv2.dilate(free_mask.astype(np.uint8), np.ones((3, 3), np.uint8))
+    n, labels, _, _ = cv2.connectedComponentsWithStats(grown, connectivity=8)
     lab = labels[ys, xs]
-    # long, curved arcs: big bounding box, not a straight run
     order = np.argsort(lab, kind="stable")
     counts = np.bincount(lab, minlength=n)
     starts = np.concatenate([[0], np.cumsum(counts)])
@@ -225,50 +252,73 @@ def detect_ellipse(evidence: LineEvidence, lines: list[ImageLine], tol_px: float
             continue
         arcs.append((int(counts[i]), members))
     arcs.sort(key=lambda a: -a[0])
-    arcs = arcs[:max_candidates]
+    return [members for _, members in arcs[:max_candidates]]
+
+
+def _candidate_sets(pts: np.ndarray, normals: np.ndarray, arcs: list[np.ndarray],
+                    tol_px: float) -> list[np.ndarray]:
+    """The point sets (M, 2) an ellipse is fitted to: each arc's pixels (indices into ``pts``
+    (N, 2)), each pair's, then each arc's inliers of its ellipse by consensus
+    (:func:`_consensus_ellipse`, seeded: an arc's component also holds the outlines of
+    players standing on it)."""
     rng = np.random.default_rng(0)
-    candidates = [pts[m] for _, m in arcs] + [np.vstack([pts[a[1]], pts[b[1]]])
-                                              for a, b in itertools.combinations(arcs, 2)]
-    # an arc's component also holds the outlines of players on it: its ellipse by consensus
-    for _, members in arcs:
+    candidates = [pts[m] for m in arcs] + [np.vstack([pts[a], pts[b]])
+                                           for a, b in itertools.combinations(arcs, 2)]
+    for members in arcs:
         inliers = _consensus_ellipse(pts[members], normals[members], tol_px, rng)
         if inliers is not None:
             candidates.append(inliers)
+    return candidates
 
-    def plausible_ellipse(params: tuple) -> bool:
-        (cx, cy), (a2, b2), _ = params
-        return bool(np.isfinite([cx, cy, a2, b2]).all() and min(a2, b2) > 30
-                    and max(a2, b2) < 1.5 * w and -0.5 * w <= cx < 1.5 * w and -h <= cy < 2 * h
-                    and min(a2, b2) >= ELLIPSE_MIN_RATIO * max(a2, b2))
 
-    # a first count for every candidate at the widest tolerance; only the best are refitted
-    fits = [cv2.fitEllipse(c.astype(np.float32)) for c in candidates if len(c) >= 5]
-    fits = [f for f in fits if plausible_ellipse(f)]
-    if not fits:
-        return None
+def _plausible_ellipse(params: tuple, size: tuple[int, int]) -> bool:
+    """Whether the ellipse ``params`` (``cv2.fitEllipse``'s) is one of a court circle a
+    broadcast camera sees in an image of ``size`` (width, height): finite, not tiny, not far
+    wider than the image, its centre not far outside it, not flatter than
+    :data:`ELLIPSE_MIN_RATIO`."""
+    w, h = size
+    (cx, cy), (a2, b2), _ = params
+    return bool(np.isfinite([cx, cy, a2, b2]).all() and min(a2, b2) > 30
+                and max(a2, b2) < 1.5 * w and -0.5 * w <= cx < 1.5 * w and -h <= cy < 2 * h
+                and min(a2, b2) >= ELLIPSE_MIN_RATIO * max(a2, b2))
+
+
+def _best_refit(fits: list[tuple], pts: np.ndarray, normals: np.ndarray, tol_px: float,
+                size: tuple[int, int]) -> tuple[tuple | None, int]:
+    """The refitted ellipse (:func:`_refit`) of the :data:`ELLIPSE_REFIT_KEEP` best ``fits``
+    by a first count (every 4th of the line pixels ``pts`` (N, 2), ``normals`` (N, 2), at the
+    widest tolerance) that most pixels lie on, at least 80 running round it
+    (:data:`ELLIPSE_MIN_COVERAGE`), and that count; (None, 0) without one."""
     conics = np.array([_conic_from_params(f) for f in fits])
     wide = _on_conic(conics, pts[::4], normals[::4], ELLIPSE_REFIT_TOLS[0] * tol_px).sum(axis=1)
     best, best_count = None, 0
     for k in np.argsort(-wide)[:ELLIPSE_REFIT_KEEP]:
-        params = fits[k]
-        near = np.zeros(0, int)
-        # refit to the pixels on it, gathering from farther first (an arc's fit is rough)
-        schedule = ELLIPSE_REFIT_TOLS + (1.0,)
-        for i, scale in enumerate(schedule):
-            if not plausible_ellipse(params):
-                break
-            box = _in_box(params, pts, 3.0 * scale * tol_px + 2.0)
-            near = box[_on_conic(_conic_from_params(params), pts[box], normals[box],
-                                 scale * tol_px)]
-            if len(near) < 5 or i == len(schedule) - 1:
-                break
-            params = cv2.fitEllipse(pts[near].astype(np.float32))
-        if not plausible_ellipse(params):
+        params, near = _refit(fits[k], pts, normals, tol_px, size)
+        if not _plausible_ellipse(params, size):
             continue
         count = len(near)
         if count > best_count and count >= 80 and \
                 _arc_coverage(params, pts[near]) >= ELLIPSE_MIN_COVERAGE:
             best, best_count = params, count
-    if best is None:
-        return None
-    return ImageEllipse(_conic_from_params(best), best_count, best)
+    return best, best_count
+
+
+def _refit(params: tuple, pts: np.ndarray, normals: np.ndarray, tol_px: float,
+           size: tuple[int, int]) -> tuple[tuple, np.ndarray]:
+    """The ellipse ``params`` refitted to the pixels on it (:func:`_on_conic`, among ``pts``
+    (N, 2) with their ``normals`` (N, 2)) at the tolerances :data:`ELLIPSE_REFIT_TOLS` then
+    ``tol_px``, gathering from farther first (an arc's fit is rough), and the indices (M,) of
+    the pixels on it; it stops early at fewer than 5 pixels, or at an implausible fit (which
+    the caller drops)."""
+    near = np.zeros(0, int)
+    schedule = ELLIPSE_REFIT_TOLS + (1.0,)
+    for i, scale in enumerate(schedule):
+        if not _plausible_ellipse(params, size):
+            break
+        box = _in_box(params, pts, 3.0 * scale * tol_px + 2.0)
+        near = box[_on_conic(_conic_from_params(params), pts[box], normals[box],
+                             scale * tol_px)]
+        if len(near) < 5 or i == len(schedule) - 1:
+            break
+        params = cv2.fitEllipse(pts[near].astype(np.float32))
+    return params, near

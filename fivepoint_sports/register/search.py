@@ -93,10 +93,7 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     merged."""
     model = model or model_lines(court)
     h, w = evidence.shape
-    Hs = [enumerate_hypotheses(families[0], families[1], model)]
-    Hs += [circle_hypotheses(e, families[0], families[1], court, model) for e in ellipses]
-    source = np.concatenate([np.full(len(H), i) for i, H in enumerate(Hs)])  # 0: lines
-    Hs = np.concatenate(Hs)
+    Hs, source = _all_hypotheses(families, court, model, ellipses)
     n_all = len(Hs)
     if not n_all:
         return []
@@ -105,78 +102,168 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
     n_plausible = len(Hs)
     if not n_plausible:
         return []
-    gain = line_gain(evidence)
+    search = _Search(evidence, court, model, principal_point, line_gain(evidence),
+                     ridge_floor(evidence))
+    Hc = _best_of_circles(search, Hs, source, len(ellipses))
+    Hs = _coarse_best(search, Hs)
+    ranked = Hs[np.argsort(-search.judged(Hs))[:max(PRESCREEN_K, top_k)]]
+    first, chosen = _prescreen(search, ranked, top_k)
+    starts = _wide_starts(search, ranked, first, chosen, Hc)
+    n_wide = len(starts)
+    starts += _narrow_starts(search, ranked, chosen)
+    support = _support_pixels(families, [ellipse_pixels(e, evidence) for e in ellipses],
+                              evidence.shape)
+    found = _finished(search, starts, n_wide, support, n_all, n_plausible)
+    return sorted(found, key=lambda r: -r.score)
 
-    def judged(Hk: np.ndarray) -> np.ndarray:
-        """The full line scores of the homographies (K, 3, 3), weighed by their agreement."""
-        return agreed(score_hypotheses(Hk, evidence, model, gain=gain),
-                      surface_agreement(Hk, evidence, court))
 
-    # a circle's hypotheses are only as good as its ellipse's fit (a short arc's puts the far
-    # side of the view some 20 px off) and can score below look-alikes until refined: the best
-    # of them are refined whatever the others score
-    Hc = [Hs[source == i] for i in range(1, len(ellipses) + 1)]
-    Hc = np.concatenate([H[np.argsort(-judged(H))[:CIRCLE_REFINE]] for H in Hc if len(H)] or
-                        [np.zeros((0, 3, 3))])
-    # coarse samples for all (sparser ones first when there are many), the full ones for the best
+@dataclass(frozen=True)
+class _Search:
+    """What every stage of the search scores and refines against: the frame's line evidence,
+    the court and its model lines, the principal point (2,), and, computed once a frame, the
+    scores' :func:`line_gain` (H * W,) and the matching's :func:`ridge_floor`."""
+
+    evidence: LineEvidence
+    court: Court
+    model: ModelLines
+    principal_point: np.ndarray
+    gain: np.ndarray
+    min_ridge: float
+
+    @property
+    def image_size(self) -> tuple[int, int]:
+        """(width, height) of the frame."""
+        h, w = self.evidence.shape
+        return w, h
+
+    def judged(self, Hk: np.ndarray) -> np.ndarray:
+        """The full line scores (K,) of the homographies (K, 3, 3), weighed by their
+        agreement with the playing surface."""
+        return agreed(score_hypotheses(Hk, self.evidence, self.model, gain=self.gain),
+                      surface_agreement(Hk, self.evidence, self.court))
+
+    def refined(self, H0: np.ndarray, schedule: tuple[float, ...], converge: bool = True
+                ) -> tuple[Camera, bool] | None:
+        """The camera of the homography H0 (3, 3) refined through the ``schedule``'s levels
+        (:func:`refine_levels`) and whether every level ran; None when H0 gives no camera."""
+        try:
+            cam = camera_from_homography(H0, self.principal_point, self.image_size)
+        except DegenerateConfigurationError:
+            return None
+        return refine_levels(cam, self.evidence, self.model, self.min_ridge, schedule, converge)
+
+    def first_level(self, H0: np.ndarray) -> tuple[Camera, bool] | None:
+        """:meth:`refined` through the first, widest level only, not to convergence: the
+        prescreen's cheap look at where a hypothesis goes."""
+        return self.refined(H0, REFINE_SCHEDULE[:1], converge=False)
+
+
+def _all_hypotheses(families: tuple[list[ImageLine], list[ImageLine]], court: Court,
+                    model: ModelLines, ellipses: Sequence[ImageEllipse]
+                    ) -> tuple[np.ndarray, np.ndarray]:
+    """The homographies (K, 3, 3) of every line hypothesis, then of every ellipse's, and where
+    each came from (K,): 0 for the lines, i for the i-th ellipse (counting from 1)."""
+    Hs = [enumerate_hypotheses(families[0], families[1], model)]
+    Hs += [circle_hypotheses(e, families[0], families[1], court, model) for e in ellipses]
+    source = np.concatenate([np.full(len(H), i) for i, H in enumerate(Hs)])  # 0: lines
+    return np.concatenate(Hs), source
+
+
+def _best_of_circles(search: _Search, Hs: np.ndarray, source: np.ndarray, n_circles: int
+                     ) -> np.ndarray:
+    """The :data:`CIRCLE_REFINE` best by :meth:`_Search.judged` of each ellipse's plausible
+    hypotheses (Hs (K, 3, 3) from ``source`` (K,)), (C, 3, 3), ellipse by ellipse.
+
+    A circle's hypotheses are only as good as its ellipse's fit (a short arc's puts the far
+    side of the view some 20 px off) and can score below look-alikes until refined: the best
+    of them are refined whatever the others score."""
+    Hc = [Hs[source == i] for i in range(1, n_circles + 1)]
+    return np.concatenate([H[np.argsort(-search.judged(H))[:CIRCLE_REFINE]] for H in Hc
+                           if len(H)] or [np.zeros((0, 3, 3))])
+
+
+def _coarse_best(search: _Search, Hs: np.ndarray) -> np.ndarray:
+    """The :data:`COARSE_KEEP` best of the hypotheses (K, 3, 3), best first, by cheap scores:
+    coarse model samples for all (every 24th first when there are more than
+    :data:`SPARSE_KEEP`), weighed by the surface agreement for the :data:`AGREEMENT_KEEP`
+    best of them; the full scores are for the few kept."""
+    evidence, model = search.evidence, search.model
     if len(Hs) > SPARSE_KEEP:
-        sparse = score_hypotheses(Hs, evidence, coarse_model(model, 24), gain=gain)
+        sparse = score_hypotheses(Hs, evidence, coarse_model(model, 24), gain=search.gain)
         Hs = Hs[np.argsort(-sparse)[:SPARSE_KEEP]]
-    coarse = coarse_model(model)
-    scores = score_hypotheses(Hs, evidence, coarse, gain=gain)
+    scores = score_hypotheses(Hs, evidence, coarse_model(model), gain=search.gain)
     if len(Hs) > AGREEMENT_KEEP:  # the agreement only for the best of the coarse scores
         top = np.argsort(-scores)[:AGREEMENT_KEEP]
         Hs, scores = Hs[top], scores[top]
-    scores = agreed(scores, surface_agreement(Hs, evidence, court))
-    Hs = Hs[np.argsort(-scores)[:COARSE_KEEP]]
-    scores = judged(Hs)
-    found: list[Registration] = []
-    min_ridge = ridge_floor(evidence)
-    polylines = court.polylines(0.5)
-    support = _support_pixels(families, [ellipse_pixels(e, evidence) for e in ellipses],
-                              evidence.shape)
-    # an unrefined hypothesis is some pixels off where its lines leave the image lines: the
-    # best PRESCREEN_K take the first, widest level of the refinement and are ranked again;
-    # the best top_k of them, and the circle's best, go on through the other levels
+    scores = agreed(scores, surface_agreement(Hs, evidence, search.court))
+    return Hs[np.argsort(-scores)[:COARSE_KEEP]]
 
-    def refined(H0: np.ndarray, schedule: tuple[float, ...], converge: bool = True
-                ) -> tuple[Camera, bool] | None:
-        try:
-            cam = camera_from_homography(H0, principal_point, (w, h))
-        except DegenerateConfigurationError:
-            return None
-        return refine_levels(cam, evidence, model, min_ridge, schedule, converge)
 
-    def first_level(H0: np.ndarray) -> tuple[Camera, bool] | None:
-        return refined(H0, REFINE_SCHEDULE[:1], converge=False)
+def _prescreen(search: _Search, ranked: np.ndarray, top_k: int
+               ) -> tuple[dict[int, tuple[Camera, bool]], list[int]]:
+    """The first refinement level of the distinct ranked hypotheses (R, 3, 3), by index, and
+    the indices of the ``top_k`` best of them after it (all when no more).
 
-    ranked = Hs[np.argsort(-scores)[:max(PRESCREEN_K, top_k)]]
-    first = {k: st for k in _distinct(ranked, court) if (st := first_level(ranked[k]))}
+    An unrefined hypothesis is some pixels off where its lines leave the image lines: the best
+    :data:`PRESCREEN_K` take the first, widest level of the refinement and are ranked again;
+    the best ``top_k`` of them go on through the other levels."""
+    first = {k: st for k in _distinct(ranked, search.court)
+             if (st := search.first_level(ranked[k]))}
     chosen = list(first)
     if len(chosen) > top_k:
         Hq = np.array([first[k][0].homography for k in chosen])
-        quick = judged(Hq)
+        quick = search.judged(Hq)
         chosen = [chosen[i] for i in np.argsort(-quick, kind="stable")[:top_k]]
+    return first, chosen
+
+
+def _wide_starts(search: _Search, ranked: np.ndarray, first: dict[int, tuple[Camera, bool]],
+                 chosen: list[int], Hc: np.ndarray) -> list[tuple[Camera, bool]]:
+    """The cameras after the first level, and whether they go on, of the chosen hypotheses
+    (indices into ``ranked`` (R, 3, 3), their levels in ``first``) and of the circles' best
+    ``Hc`` (C, 3, 3) unless a chosen one is the same."""
     starts: list[tuple[Camera, bool]] = []
     pool = np.concatenate([ranked[chosen], Hc]) if chosen else Hc
-    for k in _distinct(pool, court):  # a circle's hypothesis unless a chosen one is it
-        st = first[chosen[k]] if k < len(chosen) else first_level(pool[k])
+    for k in _distinct(pool, search.court):  # a circle's hypothesis unless a chosen one is it
+        st = first[chosen[k]] if k < len(chosen) else search.first_level(pool[k])
         if st is not None:
             starts.append(st)
-    # the widest search can drag a hypothesis that stands on a faint line to a stronger ridge
-    # beside it that no image line shows (the boards' lettering behind a far touchline): the
-    # chosen also start from where they stand, with the narrow searches only, and count if
-    # they beat every camera found before them (a near twin of one would only compete with it
-    # in the pipeline's test of the objects)
-    n_wide = len(starts)
+    return starts
+
+
+def _narrow_starts(search: _Search, ranked: np.ndarray, chosen: list[int]
+                   ) -> list[tuple[Camera, bool]]:
+    """The chosen hypotheses (indices into ``ranked`` (R, 3, 3)) refined from where they stand
+    with the :data:`NARROW_SCHEDULE` only, those whose every level ran, to go no further.
+
+    The widest search can drag a hypothesis that stands on a faint line to a stronger ridge
+    beside it that no image line shows (the boards' lettering behind a far touchline); these
+    count only if they beat every camera found before them (a near twin of one would only
+    compete with it in the pipeline's test of the objects)."""
+    starts: list[tuple[Camera, bool]] = []
     for k in chosen if NARROW_SCHEDULE else ():
-        if (st := refined(ranked[k], NARROW_SCHEDULE)) is not None and st[1]:
+        if (st := search.refined(ranked[k], NARROW_SCHEDULE)) is not None and st[1]:
             starts.append((st[0], False))
+    return starts
+
+
+def _finished(search: _Search, starts: list[tuple[Camera, bool]], n_wide: int,
+              support: np.ndarray, n_all: int, n_plausible: int) -> list[Registration]:
+    """The registrations of the starts (camera, whether it goes on through the other levels),
+    in order: refined, in the reported frame, implausible cameras and near-duplicates of an
+    earlier one dropped, scored (less :data:`UNEXPLAINED_PENALTY` for the ``support`` pixels
+    (P, 2) they leave unexplained); the starts from ``n_wide`` on (the narrow ones) only where
+    they beat every camera before them."""
+    evidence, court = search.evidence, search.court
+    polylines = court.polylines(0.5)
+    found: list[Registration] = []
     for i, (cam, going) in enumerate(starts):
         if going:
-            cam, _ = refine_levels(cam, evidence, model, min_ridge, REFINE_SCHEDULE[1:])
+            cam, _ = refine_levels(cam, evidence, search.model, search.min_ridge,
+                                   REFINE_SCHEDULE[1:])
         cam = canonical_camera(cam, court)  # the matches in the reported frame too
-        if not plausible(cam.homography[None], principal_point, (w, h), court)[0]:
+        if not plausible(cam.homography[None], search.principal_point, search.image_size,
+                         court)[0]:
             # the refinement can slide into a camera the hypotheses were pruned of: one on the
             # ground projects every court line onto the horizon, where one image line explains
             # them all
@@ -184,14 +271,15 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
         if any(np.linalg.norm(cam.centre - r.camera.centre) < 0.5 and
                abs(cam.focal_px / r.camera.focal_px - 1) < 0.02 for r in found):
             continue
-        final = float(judged(cam.homography[None])[0])
+        final = float(search.judged(cam.homography[None])[0])
         final -= UNEXPLAINED_PENALTY * unexplained_support(cam, polylines, support,
                                                            evidence.shape)
         if i >= n_wide and found and final <= max(r.score for r in found):
             continue
-        matches = match_samples(cam, evidence, model, REFINE_SCHEDULE[-1], min_ridge)
+        matches = match_samples(cam, evidence, search.model, REFINE_SCHEDULE[-1],
+                                search.min_ridge)
         found.append(Registration(cam, final, matches, n_all, n_plausible))
-    return sorted(found, key=lambda r: -r.score)
+    return found
 
 
 def _distinct(Hs: np.ndarray, court: Court, px: float = DISTINCT_PX) -> list[int]:

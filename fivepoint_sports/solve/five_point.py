@@ -354,7 +354,21 @@ ROUTES = ("best", "intersection", "right_angle")
 
 
 def _solve(x: tuple, X: tuple, ops: Any, route: str = "best") -> tuple:
-    """Chen's method on normalised components. Returns (f, R, C, route) in normalised units."""
+    """Chen's method on normalised components ``x`` (5 of (u, v)) and ``X`` (5 of (X, Y, Z)),
+    each a float or an (N,) array. Returns (f, R, C, route code) in normalised units; the code
+    is 0.0 for the intersection (Sec. III-D), 1.0 the right angle (Sec. IV), 2.0 a camera
+    looking straight down."""
+    H_inv, l1, straight, Pe, w = _ground_steps(x, X, ops)
+    f, R, C, ss, depth, code = ops.select(
+        straight, lambda: _straight_down(H_inv, Pe, w, X, x, ops),
+        lambda: _oblique(H_inv, l1, Pe, w, X, x, ops, route))
+    _check_solution(f, C, ss, depth, ops)
+    return f, R, C, code
+
+
+def _ground_steps(x: tuple, X: tuple, ops: Any) -> tuple:
+    """The steps every route shares (Chen 2016, Sec. III-A, III-B, III-D), after the input
+    checks: (H^-1 (3 x 3), the horizon l1, whether it is at infinity, Pe, w = E' - Pe)."""
     lam, mu = barycentric_weights(X), barycentric_weights(x)
     check_configuration(x, X, lam, mu, ops)
     H = homography_from_four(X[:4], x[:4], lam, mu, ops)
@@ -364,74 +378,105 @@ def _solve(x: tuple, X: tuple, ops: Any, route: str = "best") -> tuple:
                          "down at the court (tilt < 90 deg)")
     straight = ops.hypot(l1[0], l1[1]) * STRAIGHT_DOWN_HORIZON <= abs(l1[2])
     Pe = parallax_point(H_inv, x[4], ops)
-    E_foot, z_e = (X[4][0], X[4][1]), X[4][2]
-    w = (E_foot[0] - Pe[0], E_foot[1] - Pe[1])
+    w = (X[4][0] - Pe[0], X[4][1] - Pe[1])
     ops.fail(ops.hypot(w[0], w[1]) <= 1e-12, "E shows no parallax (Pe = E'): the camera "
                                               "is straight above E")
+    return H_inv, l1, straight, Pe, w
 
-    def finish(d: tuple, g: Any, tz: Any, cos_t: Any, sin_t: Any, P0: tuple) -> tuple:
-        R = rotation_from_trace(d, g, tz, cos_t, sin_t, ops)
-        C = (P0[0] + g * d[0], P0[1] + g * d[1], tz)
-        f, ss, depth = focal_least_squares(R, C, X, x, ops)
-        return f, R, C, ss, depth
 
-    def oblique() -> tuple:
-        cos_t, sin_t = roll_from_horizon(l1, ops)
-        P0, _, d = principal_axis_trace(H_inv, cos_t, sin_t, ops)
-        cross_dw = d[0] * w[1] - d[1] * w[0]
+def _finish(trace: tuple, g: Any, tz: Any, X: tuple, x: tuple, ops: Any) -> tuple:
+    """The camera of one footprint G' = P0 + g d at height ``tz`` (Chen 2016, Sec. III-E):
+    R from the ``trace`` (cos theta, sin theta, P0, d), C, and f by least squares. Returns
+    (f, R, C, residual sum of squares, smallest depth)."""
+    cos_t, sin_t, P0, d = trace
+    R = rotation_from_trace(d, g, tz, cos_t, sin_t, ops)
+    C = (P0[0] + g * d[0], P0[1] + g * d[1], tz)
+    f, ss, depth = focal_least_squares(R, C, X, x, ops)
+    return f, R, C, ss, depth
 
-        def right_angle() -> tuple:
-            k = auxiliary_point_K(H_inv, cos_t, sin_t, P0, d)
-            first, second = camera_footprint_special(k, P0, d, Pe, E_foot, z_e, ops)
 
-            def better_root() -> tuple:
-                a = finish(d, *first, cos_t, sin_t, P0)
-                b = finish(d, *second, cos_t, sin_t, P0)
-                return ops.select(_valid_score(a) <= _valid_score(b), lambda: a, lambda: b)
+def _oblique(H_inv: tuple, l1: tuple, Pe: tuple, w: tuple, X: tuple, x: tuple, ops: Any,
+             route: str) -> tuple:
+    """A camera that sees the horizon (Chen 2016, Sec. III-B to III-E): roll, the trace L2,
+    then G' by the ``route`` asked for; "best" takes both routes where L2 and L3 meet, the
+    right angle alone where they do not. Returns (f, R, C, ss, depth, route code)."""
+    cos_t, sin_t = roll_from_horizon(l1, ops)
+    P0, _, d = principal_axis_trace(H_inv, cos_t, sin_t, ops)
+    trace = (cos_t, sin_t, P0, d)
+    cross_dw = d[0] * w[1] - d[1] * w[0]
+    intersects = abs(cross_dw) > PARALLEL_SIN * ops.hypot(w[0], w[1])
+    if route == "intersection":
+        ops.fail(_negate(intersects),
+                 "L2 and L3 are parallel (E's image is on l2): the intersection route "
+                 "cannot place G'; use route='best'")
+        return _intersection(trace, Pe, X, x, ops)
+    if route == "right_angle":
+        return _right_angle(trace, H_inv, Pe, X, x, ops)
+    return ops.select(intersects, lambda: _both_routes(trace, H_inv, Pe, X, x, ops),
+                      lambda: _right_angle(trace, H_inv, Pe, X, x, ops))
 
-            # a root is admissible only with K < G' < P0 and the camera above the ground
-            ok_first = (k < first[0]) & (first[0] < 0.0) & (first[1] > 0.0)
-            ok_second = (k < second[0]) & (second[0] < 0.0) & (second[1] > 0.0)
-            return (*ops.select(ok_first ^ ok_second,
-                                lambda: finish(d, *ops.select(ok_first, lambda: first,
-                                                              lambda: second), cos_t, sin_t, P0),
-                                better_root), 1.0)
 
-        def both_routes() -> tuple:
-            general = (*finish(d, *camera_footprint(P0, d, Pe, E_foot, z_e), cos_t, sin_t, P0),
-                       0.0)
-            special = right_angle()
-            # on exact data both residuals are rounding noise: ties go to the right angle, which
-            # does not degrade as L3 turns towards L2
-            better = _valid_score(general[:5]) + TIE_SS < _valid_score(special[:5])
-            return ops.select(better, lambda: general, lambda: special)
+def _intersection(trace: tuple, Pe: tuple, X: tuple, x: tuple, ops: Any) -> tuple:
+    """The camera with G' = L2 ∩ L3 (Chen 2016, Sec. III-D): (f, R, C, ss, depth, 0.0)."""
+    _, _, P0, d = trace
+    g, tz = camera_footprint(P0, d, Pe, (X[4][0], X[4][1]), X[4][2])
+    return (*_finish(trace, g, tz, X, x, ops), 0.0)
 
-        def intersection_only() -> tuple:
-            ops.fail(_negate(intersects),
-                     "L2 and L3 are parallel (E's image is on l2): the intersection route "
-                     "cannot place G'; use route='best'")
-            return (*finish(d, *camera_footprint(P0, d, Pe, E_foot, z_e), cos_t, sin_t, P0), 0.0)
 
-        intersects = abs(cross_dw) > PARALLEL_SIN * ops.hypot(w[0], w[1])
-        if route == "intersection":
-            return intersection_only()
-        if route == "right_angle":
-            return right_angle()
-        return ops.select(intersects, both_routes, right_angle)
+def _right_angle(trace: tuple, H_inv: tuple, Pe: tuple, X: tuple, x: tuple, ops: Any
+                 ) -> tuple:
+    """The camera with G' from the right angle at C (Chen 2016, Sec. IV): of the two roots,
+    the one admissible (K < G' < P0, the camera above the ground), or the better fit of the
+    two when both or neither are. Returns (f, R, C, ss, depth, 1.0)."""
+    cos_t, sin_t, P0, d = trace
+    k = auxiliary_point_K(H_inv, cos_t, sin_t, P0, d)
+    first, second = camera_footprint_special(k, P0, d, Pe, (X[4][0], X[4][1]), X[4][2], ops)
+    ok_first = (k < first[0]) & (first[0] < 0.0) & (first[1] > 0.0)
+    ok_second = (k < second[0]) & (second[0] < 0.0) & (second[1] > 0.0)
+    return (*ops.select(ok_first ^ ok_second,
+                        lambda: _finish(trace, *ops.select(ok_first, lambda: first,
+                                                           lambda: second), X, x, ops),
+                        lambda: _better_root(trace, first, second, X, x, ops)), 1.0)
 
-    def straight_down() -> tuple:
-        # horizon at infinity: G' = P0, pan from the ground direction of the image x axis, roll 0
-        P0 = _dehomogenise((H_inv[0][2], H_inv[1][2], H_inv[2][2]))
-        Q = _dehomogenise((H_inv[0][0] + H_inv[0][2], H_inv[1][0] + H_inv[1][2],
-                           H_inv[2][0] + H_inv[2][2]))
-        qx, qy = Q[0] - P0[0], Q[1] - P0[1]
-        n = ops.hypot(qx, qy)
-        d = (-qy / n, qx / n)
-        g0 = 0.0 * qx
-        tz = z_e * ((Pe[0] - P0[0]) * -w[0] + (Pe[1] - P0[1]) * -w[1]) / (w[0] ** 2 + w[1] ** 2)
-        return (*finish(d, g0, tz, 1.0 + g0, g0, P0), 2.0)
 
-    f, R, C, ss, depth, route = ops.select(straight, straight_down, oblique)
+def _better_root(trace: tuple, first: tuple, second: tuple, X: tuple, x: tuple, ops: Any
+                 ) -> tuple:
+    """Of the cameras of the two (g, Tz) roots, the one that reprojects the points better
+    (:func:`_valid_score`; ties to the first): (f, R, C, ss, depth)."""
+    a = _finish(trace, *first, X, x, ops)
+    b = _finish(trace, *second, X, x, ops)
+    return ops.select(_valid_score(a) <= _valid_score(b), lambda: a, lambda: b)
+
+
+def _both_routes(trace: tuple, H_inv: tuple, Pe: tuple, X: tuple, x: tuple, ops: Any
+                 ) -> tuple:
+    """The better of :func:`_intersection` and :func:`_right_angle`: (f, R, C, ss, depth,
+    route code). On exact data both residuals are rounding noise: ties (within
+    :data:`TIE_SS`) go to the right angle, which does not degrade as L3 turns towards L2."""
+    general = _intersection(trace, Pe, X, x, ops)
+    special = _right_angle(trace, H_inv, Pe, X, x, ops)
+    better = _valid_score(general[:5]) + TIE_SS < _valid_score(special[:5])
+    return ops.select(better, lambda: general, lambda: special)
+
+
+def _straight_down(H_inv: tuple, Pe: tuple, w: tuple, X: tuple, x: tuple, ops: Any) -> tuple:
+    """The camera when the horizon is at infinity: G' = P0, the pan from the ground direction
+    of the image x axis, roll 0, Tz from the similar triangles along L3. Returns (f, R, C,
+    ss, depth, 2.0)."""
+    P0 = _dehomogenise((H_inv[0][2], H_inv[1][2], H_inv[2][2]))
+    Q = _dehomogenise((H_inv[0][0] + H_inv[0][2], H_inv[1][0] + H_inv[1][2],
+                       H_inv[2][0] + H_inv[2][2]))
+    qx, qy = Q[0] - P0[0], Q[1] - P0[1]
+    n = ops.hypot(qx, qy)
+    d = (-qy / n, qx / n)
+    g0 = 0.0 * qx
+    tz = X[4][2] * ((Pe[0] - P0[0]) * -w[0] + (Pe[1] - P0[1]) * -w[1]) / (w[0] ** 2 + w[1] ** 2)
+    return (*_finish((1.0 + g0, g0, P0, d), g0, tz, X, x, ops), 2.0)
+
+
+def _check_solution(f: Any, C: tuple, ss: Any, depth: Any, ops: Any) -> None:
+    """Refuse a solution with the camera below the ground, a point behind it, a non-positive
+    focal length or a residual beyond :data:`MAX_RESIDUAL_SS` (the validator)."""
     ops.fail(not_positive(C[2]), "the solution puts the camera below the ground (Tz <= 0): "
                                  "check that E's height and image point belong together")
     ops.fail(not_positive(depth), "the solution puts a point behind the camera: the "
@@ -441,7 +486,6 @@ def _solve(x: tuple, X: tuple, ops: Any, route: str = "best") -> tuple:
     ops.fail(not_positive(MAX_RESIDUAL_SS - ss),
              "no camera reprojects the five points (residual beyond a tenth of their spread): "
              "the correspondences are inconsistent, e.g. a point matched to the wrong place")
-    return f, R, C, route
 
 
 def not_positive(v: Any) -> Any:

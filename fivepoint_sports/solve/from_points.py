@@ -230,34 +230,20 @@ def camera_from_dlt3d(x: np.ndarray, X: np.ndarray, principal_point: Any) -> tup
     return Camera(0.5 * (K[0, 0] + K[1, 1]), R, C, principal_point), K
 
 
-def calibrate_points(image_points: Any, world_points: Any, principal_point: Any, *,
-                     refine_camera: bool = True, methods: tuple[str, ...] | None = None,
-                     ) -> CalibrationResult:
-    """Calibrate from any correspondences: the best closed form, refined over all points.
+_Start = tuple[str, Camera, tuple[int, ...]]
 
-    Parameters
-    ----------
-    image_points : (M, 2) array_like or {name: (u, v)}
-    world_points : (M, 3) array_like or {name: (x, y, z)} (e.g. ``court.keypoints``)
-    principal_point : (2,) array_like
-    refine_camera : bool
-        Bundle-adjust over all M points (default).
-    methods : tuple of str, optional
-        Restrict the closed forms tried (``five_point``, ``homography``, ``dlt3d``).
 
-    Every applicable closed form is tried; the one with the lowest refined reprojection error wins.
-    Raises :class:`DegenerateConfigurationError` when none applies.
-    """
-    x, X, names = _as_arrays(image_points, world_points)
-    if not (np.isfinite(x).all() and np.isfinite(X).all()):
-        raise DegenerateConfigurationError("the correspondences contain NaN or infinite values")
-    pp = np.asarray(principal_point, dtype=float)
-    ground = np.flatnonzero(np.abs(X[:, 2]) <= GROUND_TOL_M)
-    off_plane = np.flatnonzero(np.abs(X[:, 2]) > GROUND_TOL_M)
-    allowed = set(methods or ("five_point", "homography", "dlt3d"))
-    starts: list[tuple[str, Camera, tuple[int, ...]]] = []
+def _closed_form_starts(x: np.ndarray, X: np.ndarray, pp: np.ndarray, ground: np.ndarray,
+                        off_plane: np.ndarray, allowed: set[str]
+                        ) -> tuple[list[_Start], list[str]]:
+    """The closed-form cameras of the points x (M, 2), X (M, 3) that apply, in the order
+    ``five_point``, ``homography``, ``dlt3d`` (ties go to the earlier), each as (method,
+    camera, indices of the points it used), and why those that apply failed.
+
+    ``ground`` and ``off_plane`` index the points on and off the court plane; ``allowed``
+    names the methods to try."""
+    starts: list[_Start] = []
     errors: list[str] = []
-
     if len(ground) >= 4:
         H = None
         try:
@@ -284,12 +270,16 @@ def calibrate_points(image_points: Any, world_points: Any, principal_point: Any,
             starts.append(("dlt3d", camera_from_dlt3d(x, X, pp)[0], tuple(range(len(x)))))
         except (DegenerateConfigurationError, np.linalg.LinAlgError) as exc:
             errors.append(f"dlt3d: {exc}")
-    if not starts:
-        why = "; ".join(errors) if errors else (
-            f"{len(ground)} ground and {len(off_plane)} off-plane points: need 4 ground points "
-            "(plus off-plane ones for the five-point method) or 6 points not on one plane")
-        raise DegenerateConfigurationError(f"no camera from these points: {why}")
+    return starts, errors
 
+
+def _best_refined(starts: list[_Start], x: np.ndarray, X: np.ndarray, refine_camera: bool
+                  ) -> tuple[float, str, Camera, tuple[int, ...]] | None:
+    """(mean squared reprojection error over the points x (M, 2), X (M, 3), method, camera,
+    subset) of the start that, bundle-adjusted over all of them (if ``refine_camera`` and
+    M >= 4), reprojects them best (inf where a point falls behind); None when every
+    refinement failed. Ties (the same minimum from several starts) go to the earlier,
+    Chen-first method."""
     best: tuple[float, str, Camera, tuple[int, ...]] | None = None
     for method, start, subset in starts:
         if refine_camera and len(x) >= 4:
@@ -301,9 +291,43 @@ def calibrate_points(image_points: Any, world_points: Any, principal_point: Any,
             cam = start
         err = cam.reprojection_errors(x, X)
         score = float(np.mean(err**2)) if np.isfinite(err).all() else math.inf
-        # ties (the same minimum from several starts) go to the earlier, Chen-first method
         if best is None or score < best[0] * (1.0 - 1e-9) - 1e-12:
             best = (score, method, cam, subset)
+    return best
+
+
+def calibrate_points(image_points: Any, world_points: Any, principal_point: Any, *,
+                     refine_camera: bool = True, methods: tuple[str, ...] | None = None,
+                     ) -> CalibrationResult:
+    """Calibrate from any correspondences: the best closed form, refined over all points.
+
+    Parameters
+    ----------
+    image_points : (M, 2) array_like or {name: (u, v)}
+    world_points : (M, 3) array_like or {name: (x, y, z)} (e.g. ``court.keypoints``)
+    principal_point : (2,) array_like
+    refine_camera : bool
+        Bundle-adjust over all M points (default).
+    methods : tuple of str, optional
+        Restrict the closed forms tried (``five_point``, ``homography``, ``dlt3d``).
+
+    Every applicable closed form is tried; the one with the lowest refined reprojection error wins.
+    Raises :class:`DegenerateConfigurationError` when none applies.
+    """
+    x, X, names = _as_arrays(image_points, world_points)
+    if not (np.isfinite(x).all() and np.isfinite(X).all()):
+        raise DegenerateConfigurationError("the correspondences contain NaN or infinite values")
+    pp = np.asarray(principal_point, dtype=float)
+    ground = np.flatnonzero(np.abs(X[:, 2]) <= GROUND_TOL_M)
+    off_plane = np.flatnonzero(np.abs(X[:, 2]) > GROUND_TOL_M)
+    allowed = set(methods or ("five_point", "homography", "dlt3d"))
+    starts, errors = _closed_form_starts(x, X, pp, ground, off_plane, allowed)
+    if not starts:
+        why = "; ".join(errors) if errors else (
+            f"{len(ground)} ground and {len(off_plane)} off-plane points: need 4 ground points "
+            "(plus off-plane ones for the five-point method) or 6 points not on one plane")
+        raise DegenerateConfigurationError(f"no camera from these points: {why}")
+    best = _best_refined(starts, x, X, refine_camera)
     if best is None or not math.isfinite(best[0]):
         raise DegenerateConfigurationError("no start put every point in front of the camera")
     _, method, cam, subset = best
