@@ -17,6 +17,7 @@ clip starts with the frames of a shorter one of the same seed.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -129,6 +130,138 @@ def on_platform(court: Court, centre: tuple[float, float, float]
     return (x, y, z + short) if short > 0 else (x, y, z)
 
 
+class _RigMaker:
+    """Makes one court's rigs, drawing their random positions and head rolls from ``rng`` in
+    the order the rigs are made (which fixes every rig of a seed)."""
+
+    def __init__(self, court: Court, rng: np.random.Generator, size: tuple[int, int]) -> None:
+        self.court, self.rng, self.size = court, rng, size
+        self.hl, self.hw = court.half_length, court.half_width
+        self.corners = np.array([[sx * self.hl, sy * self.hw, 0.0] for sx in (-1, 1)
+                                 for sy in (-1, 1)])
+
+    def u(self, lo: float, hi: float) -> float:
+        """A uniform draw in [lo, hi)."""
+        return _u(self.rng, lo, hi)
+
+    def fit(self, name: str, centre: tuple[float, float, float], wobble: tuple[float, float],
+            follow: tuple[float, float], zoom: tuple[float, float], lag: float,
+            main: bool = False, points: np.ndarray | None = None) -> CameraRig:
+        """A rig whose nominal view frames ``points`` (N, 3) (the court's corners by default):
+        its aim stays within ``wobble`` (m) of that view's, its view spans ``zoom`` (tight,
+        wide) times that view's span."""
+        centre = on_platform(self.court, centre)
+        aim, span = fit_view(np.array(centre), self.corners if points is None else points,
+                             self.size)
+        return CameraRig(name, centre, (float(aim[0]), float(aim[1])), wobble, follow,
+                         (span * zoom[0], span * zoom[1]), lag, self.u(-0.6, 0.6), main)
+
+    def follow(self, name: str, centre: tuple[float, float, float],
+               aim_mid: tuple[float, float], aim_half: tuple[float, float],
+               follow: tuple[float, float], view: tuple[float, float], lag: float,
+               main: bool = False) -> CameraRig:
+        """A rig with its aim range and view spans given in metres."""
+        return CameraRig(name, on_platform(self.court, centre), aim_mid, aim_half, follow, view,
+                         lag, self.u(-0.6, 0.6), main)
+
+
+def _soccer_rigs(m: _RigMaker) -> list[CameraRig]:
+    """High in the main stand at midfield (30-40 m outside the near touchline, 15-25 m up), a
+    tight head beside it, one high behind the left goal, one level with the right 18-yard
+    line."""
+    u, hl, hw = m.u, m.hl, m.hw
+    main = (u(-4, 4), -(hw + u(30, 40)), u(15, 25))
+    return [
+        m.follow("main", main, (0.0, -2.0), (hl - 13, hw - 20), (1.0, 0.5), (32, 68), 0.6,
+                 main=True),
+        m.follow("tight", (main[0] + 3.0, main[1] - 0.5, main[2] - 1.0), (0.0, -2.0),
+                 (hl - 8, hw - 12), (1.0, 0.8), (14, 26), 0.35),
+        m.follow("high_behind_left", (-(hl + u(25, 35)), u(-8, 8), u(18, 28)),
+                 (-hl / 2, 0.0), (hl / 2 - 5, hw - 12), (0.6, 0.8), (30, 55), 0.6),
+        m.follow("eighteen_yard_right", (hl - 16.5 + u(-3, 3), -(hw + u(12, 18)), u(8, 12)),
+                 (hl / 2, 0.0), (hl / 2 - 6, hw - 14), (0.8, 0.6), (22, 45), 0.45),
+    ]
+
+
+def _tennis_rigs(m: _RigMaker) -> list[CameraRig]:
+    """Behind and above the x < 0 baseline (15-20 m behind it, 8-12 m up), a low one behind
+    the same end, a high one beside the court."""
+    u, hl, hw = m.u, m.hl, m.hw
+    main = (-(hl + u(15, 20)), u(-0.5, 0.5), u(8, 12))
+    return [
+        m.fit("main", main, (0.8, 0.6), (0.15, 0.25), (0.96, 1.1), 1.0, main=True),
+        m.fit("low_end", (-(hl + u(7, 10)), u(-1, 1), u(3.5, 5)), (1.0, 1.0), (0.3, 0.4),
+              (0.55, 0.75), 0.5),
+        m.fit("side_high", (u(-4, 4), -(hw + u(12, 16)), u(8, 11)), (2.0, 0.8), (0.4, 0.2),
+              (0.8, 1.0), 0.6),
+    ]
+
+
+def _volleyball_rigs(m: _RigMaker) -> list[CameraRig]:
+    """A side camera 12-20 m from the near sideline, 6-10 m up, somewhat off the net's plane;
+    one high behind the x < 0 end; a tight head beside the main one."""
+    u, hl, hw = m.u, m.hl, m.hw
+    side = 1.0 if m.rng.random() < 0.5 else -1.0
+    main = (side * u(1.5, 5.0), -(hw + u(12, 20)), u(6, 10))
+    return [
+        m.fit("main", main, (2.5, 0.6), (0.35, 0.1), (0.9, 1.12), 0.7, main=True),
+        m.fit("end_high", (-(hl + u(9, 13)), u(-1, 1), u(7, 10)), (1.0, 0.8), (0.2, 0.3),
+              (0.95, 1.1), 0.8),
+        m.fit("side_tight", (main[0] + 2.0, main[1] - 0.3, main[2] - 0.8), (4.5, 1.5),
+              (0.8, 0.5), (0.45, 0.6), 0.35),
+    ]
+
+
+def _badminton_rigs(m: _RigMaker) -> list[CameraRig]:
+    """Behind and above the x < 0 end, one beside the court, a low one behind the same end."""
+    u, hl, hw = m.u, m.hl, m.hw
+    main = (-(hl + u(7, 11)), u(-0.3, 0.3), u(5, 8))
+    return [
+        m.fit("main", main, (0.4, 0.3), (0.1, 0.15), (0.96, 1.1), 1.0, main=True),
+        m.fit("side", (u(-3, 3), -(hw + u(8, 12)), u(5, 7)), (1.5, 0.5), (0.4, 0.2),
+              (0.85, 1.05), 0.6),
+        m.fit("end_low", (-(hl + u(4, 6)), u(-0.8, 0.8), u(2.5, 3.5)), (0.8, 0.5), (0.3, 0.3),
+              (0.6, 0.8), 0.5),
+    ]
+
+
+def _basketball_rigs(m: _RigMaker) -> list[CameraRig]:
+    """Side, high (10-16 m outside the near sideline, 8-12 m up), following play end to end;
+    one behind the left baseline framing its half; a tight head beside the main one."""
+    u, hl, hw = m.u, m.hl, m.hw
+    main = (u(-2, 2), -(hw + u(10, 16)), u(8, 12))
+    return [
+        m.follow("main", main, (0.0, 0.0), (hl - 5.5, 1.5), (0.9, 0.3), (15, 24), 0.7,
+                 main=True),
+        m.fit("baseline_left", (-(hl + u(8, 12)), u(-2, 2), u(6, 9)), (1.5, 1.0), (0.2, 0.4),
+              (0.55, 0.7), 0.5,
+              points=np.array([[-hl, -hw, 0], [-hl, hw, 0], [0, -hw, 0], [0, hw, 0]])),
+        m.follow("tight", (main[0] + 2.5, main[1] - 0.5, main[2] - 1.5), (0.0, 0.0),
+                 (hl - 3.0, 2.5), (1.0, 0.6), (8, 13), 0.4),
+    ]
+
+
+def _generic_rigs(m: _RigMaker) -> list[CameraRig]:
+    """Any other court: a side camera scaled to the court and a tight one beside it."""
+    hl, hw = m.hl, m.hw
+    main = (0.0, -(hw + 1.2 * hw + 5), 0.5 * hw + 4)
+    return [
+        m.fit("main", main, (0.1 * hl, 0.05 * hw), (0.3, 0.1), (0.95, 1.1), 0.8, main=True),
+        m.fit("tight", (main[0] + 2, main[1], main[2] - 1), (0.4 * hl, 0.2 * hw), (0.8, 0.5),
+              (0.45, 0.6), 0.4),
+    ]
+
+
+#: each sport's cameras, main one first (others: :func:`_generic_rigs`)
+_SPORT_RIGS: dict[str, Callable[[_RigMaker], list[CameraRig]]] = {
+    "soccer": _soccer_rigs,
+    "tennis": _tennis_rigs,
+    "volleyball": _volleyball_rigs,
+    "badminton": _badminton_rigs,
+    "basketball": _basketball_rigs,
+}
+
+
 def broadcast_rigs(court: Court, seed: int = 0,
                    size: tuple[int, int] = (1280, 720)) -> list[CameraRig]:
     """The sport's cameras, main one first, with positions drawn (by seed) from the ranges
@@ -136,90 +269,8 @@ def broadcast_rigs(court: Court, seed: int = 0,
     A camera whose drawn position falls inside a stand of the venue stands on a platform above
     its seats (:func:`on_platform`)."""
     rng = np.random.default_rng([seed, 101, *court.name.encode()])  # per seed and sport
-    hl, hw = court.half_length, court.half_width
-    corners = np.array([[sx * hl, sy * hw, 0.0] for sx in (-1, 1) for sy in (-1, 1)])
-    name = court.name.split("_")[0]
-
-    def fit(name: str, centre: tuple[float, float, float], wobble: tuple[float, float],
-            follow: tuple[float, float], zoom: tuple[float, float], lag: float,
-            main: bool = False, points: np.ndarray = corners) -> CameraRig:
-        """A rig whose nominal view frames ``points`` (the court's corners by default)."""
-        centre = on_platform(court, centre)
-        aim, span = fit_view(np.array(centre), points, size)
-        return CameraRig(name, centre, (float(aim[0]), float(aim[1])), wobble, follow,
-                         (span * zoom[0], span * zoom[1]), lag, _u(rng, -0.6, 0.6), main)
-
-    def follow_rig(name: str, centre: tuple[float, float, float], aim_mid: tuple[float, float],
-                   aim_half: tuple[float, float], follow: tuple[float, float],
-                   view: tuple[float, float], lag: float, main: bool = False) -> CameraRig:
-        return CameraRig(name, on_platform(court, centre), aim_mid, aim_half, follow, view,
-                         lag, _u(rng, -0.6, 0.6), main)
-
-    if name == "soccer":
-        # high in the main stand at midfield: 30-40 m outside the near touchline, 15-25 m up
-        main = (_u(rng, -4, 4), -(hw + _u(rng, 30, 40)), _u(rng, 15, 25))
-        return [
-            follow_rig("main", main, (0.0, -2.0), (hl - 13, hw - 20), (1.0, 0.5), (32, 68), 0.6,
-                       main=True),
-            follow_rig("tight", (main[0] + 3.0, main[1] - 0.5, main[2] - 1.0), (0.0, -2.0),
-                       (hl - 8, hw - 12), (1.0, 0.8), (14, 26), 0.35),
-            follow_rig("high_behind_left", (-(hl + _u(rng, 25, 35)), _u(rng, -8, 8),
-                                            _u(rng, 18, 28)),
-                       (-hl / 2, 0.0), (hl / 2 - 5, hw - 12), (0.6, 0.8), (30, 55), 0.6),
-            follow_rig("eighteen_yard_right", (hl - 16.5 + _u(rng, -3, 3),
-                                               -(hw + _u(rng, 12, 18)), _u(rng, 8, 12)),
-                       (hl / 2, 0.0), (hl / 2 - 6, hw - 14), (0.8, 0.6), (22, 45), 0.45),
-        ]
-    if name == "tennis":
-        # behind and above the x < 0 baseline: 15-20 m behind it, 8-12 m up
-        main = (-(hl + _u(rng, 15, 20)), _u(rng, -0.5, 0.5), _u(rng, 8, 12))
-        return [
-            fit("main", main, (0.8, 0.6), (0.15, 0.25), (0.96, 1.1), 1.0, main=True),
-            fit("low_end", (-(hl + _u(rng, 7, 10)), _u(rng, -1, 1), _u(rng, 3.5, 5)),
-                (1.0, 1.0), (0.3, 0.4), (0.55, 0.75), 0.5),
-            fit("side_high", (_u(rng, -4, 4), -(hw + _u(rng, 12, 16)), _u(rng, 8, 11)),
-                (2.0, 0.8), (0.4, 0.2), (0.8, 1.0), 0.6),
-        ]
-    if name == "volleyball":
-        # side camera 12-20 m from the near sideline, 6-10 m up, somewhat off the net's plane
-        side = 1.0 if rng.random() < 0.5 else -1.0
-        main = (side * _u(rng, 1.5, 5.0), -(hw + _u(rng, 12, 20)), _u(rng, 6, 10))
-        return [
-            fit("main", main, (2.5, 0.6), (0.35, 0.1), (0.9, 1.12), 0.7, main=True),
-            fit("end_high", (-(hl + _u(rng, 9, 13)), _u(rng, -1, 1), _u(rng, 7, 10)),
-                (1.0, 0.8), (0.2, 0.3), (0.95, 1.1), 0.8),
-            fit("side_tight", (main[0] + 2.0, main[1] - 0.3, main[2] - 0.8), (4.5, 1.5),
-                (0.8, 0.5), (0.45, 0.6), 0.35),
-        ]
-    if name == "badminton":
-        # behind and above the x < 0 end
-        main = (-(hl + _u(rng, 7, 11)), _u(rng, -0.3, 0.3), _u(rng, 5, 8))
-        return [
-            fit("main", main, (0.4, 0.3), (0.1, 0.15), (0.96, 1.1), 1.0, main=True),
-            fit("side", (_u(rng, -3, 3), -(hw + _u(rng, 8, 12)), _u(rng, 5, 7)), (1.5, 0.5),
-                (0.4, 0.2), (0.85, 1.05), 0.6),
-            fit("end_low", (-(hl + _u(rng, 4, 6)), _u(rng, -0.8, 0.8), _u(rng, 2.5, 3.5)),
-                (0.8, 0.5), (0.3, 0.3), (0.6, 0.8), 0.5),
-        ]
-    if name == "basketball":
-        # side, high: 10-16 m outside the near sideline, 8-12 m up, following play end to end
-        main = (_u(rng, -2, 2), -(hw + _u(rng, 10, 16)), _u(rng, 8, 12))
-        return [
-            follow_rig("main", main, (0.0, 0.0), (hl - 5.5, 1.5), (0.9, 0.3), (15, 24), 0.7,
-                       main=True),
-            fit("baseline_left", (-(hl + _u(rng, 8, 12)), _u(rng, -2, 2), _u(rng, 6, 9)),
-                (1.5, 1.0), (0.2, 0.4), (0.55, 0.7), 0.5,
-                points=np.array([[-hl, -hw, 0], [-hl, hw, 0], [0, -hw, 0], [0, hw, 0]])),
-            follow_rig("tight", (main[0] + 2.5, main[1] - 0.5, main[2] - 1.5), (0.0, 0.0),
-                       (hl - 3.0, 2.5), (1.0, 0.6), (8, 13), 0.4),
-        ]
-    # generic: a side camera scaled to the court
-    main = (0.0, -(hw + 1.2 * hw + 5), 0.5 * hw + 4)
-    return [
-        fit("main", main, (0.1 * hl, 0.05 * hw), (0.3, 0.1), (0.95, 1.1), 0.8, main=True),
-        fit("tight", (main[0] + 2, main[1], main[2] - 1), (0.4 * hl, 0.2 * hw), (0.8, 0.5),
-            (0.45, 0.6), 0.4),
-    ]
+    rigs = _SPORT_RIGS.get(court.name.split("_")[0], _generic_rigs)
+    return rigs(_RigMaker(court, rng, size))
 
 
 def play_path(court: Court, frames: int, fps: float, seed: int = 0) -> np.ndarray:

@@ -28,8 +28,8 @@ from ..courts.loader import load_court
 from ..courts.model import Court
 from ..outputs.camera_csv import CameraCsvWriter
 from .camera_paths import CameraPath, broadcast_camera_path
-from .people import simulate_people
-from .renderer import SHUTTER_FRACTION, check_size, clear_renderers, get_renderer
+from .people import People, simulate_people
+from .renderer import SHUTTER_FRACTION, Renderer, check_size, clear_renderers, get_renderer
 
 SPORTS = ("soccer", "tennis", "volleyball", "badminton", "basketball")
 
@@ -73,6 +73,68 @@ def _blur_vector(path: CameraPath, i: int) -> tuple[float, float]:
     return (float(m[0]), float(m[1])) if np.isfinite(m).all() else (0.0, 0.0)
 
 
+def _check_clip_args(frames: Any, seed: Any, fps: Any, size: Any, out_path: str | Path
+                     ) -> tuple[float, tuple[int, int], Path]:
+    """Validate :func:`render_clip`'s numbers and output path (see there); returns the frame
+    rate as a float, the checked size and the video's path."""
+    if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)) or frames < 1:
+        raise ValueError(f"`frames` must be an integer >= 1, got {frames!r}")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise ValueError(f"`seed` must be a non-negative integer, got {seed!r}")
+    try:
+        fps = float(fps)
+    except (TypeError, ValueError):
+        raise ValueError(f"`fps` must be a number, got {fps!r}") from None
+    if not 0 < fps <= 240:
+        raise ValueError(f"`fps` must be in (0, 240], got {fps}")
+    size = check_size(size)
+    out = Path(out_path)
+    if out.suffix.lower() != ".mp4":
+        raise ValueError(f"`out_path` must end in .mp4 (the codec is mp4v), got {str(out)!r}")
+    if not out.parent.is_dir():
+        raise ValueError(f"the output folder {str(out.parent)!r} does not exist; create it first")
+    return fps, size, out
+
+
+def _clip_court(sport_or_court: str | Path | Court, surface: str | None) -> Court:
+    """The court to render (loaded by name or path), checking that it has ``surface``."""
+    court = load_court(sport_or_court) if isinstance(sport_or_court, (str, Path)) else \
+        sport_or_court
+    if not isinstance(court, Court):
+        raise ValueError(f"`sport_or_court` must be a court name or a Court, got "
+                         f"{type(sport_or_court).__name__}")
+    if surface is not None and surface not in court.surfaces:
+        raise ValueError(f"`surface` must be one of {', '.join(court.surfaces)} for "
+                         f"{court.name}, got {surface!r}")
+    return court
+
+
+def _write_frames(out: Path, csv_path: Path, renderer: Renderer, path: CameraPath,
+                  crowd: list[People] | None, fps: float, size: tuple[int, int],
+                  progress: Callable[[int, int], None] | None) -> list[dict[str, Any]]:
+    """Render every frame of ``path``, writing the video ``out`` and the truth CSV; returns
+    the per-frame truth points for the JSON."""
+    writer = cv2.VideoWriter(str(out), cv2.VideoWriter_fourcc(*"mp4v"), fps, size)
+    if not writer.isOpened():
+        raise OSError(f"cannot open a video writer for {out} (codec mp4v)")
+    frames_json = []
+    try:
+        with CameraCsvWriter(csv_path, extra_columns=("shot", "camera_name")) as table:
+            for i, cam in enumerate(path.cameras):
+                img, truth = renderer.render(cam, crowd[i] if crowd else None, i / fps,
+                                             _blur_vector(path, i), i, path.rig[i])
+                writer.write(img)
+                table.write(source=out.name, frame=i, time_s=i / fps, status="ok", camera=cam,
+                            n_points=truth.n_visible, reproj_rms_px=0.0, shot=int(path.shot[i]),
+                            camera_name=path.rig[i])
+                frames_json.append({"frame": i, "points": truth.to_json()})
+                if progress is not None:
+                    progress(i + 1, len(path))
+    finally:
+        writer.release()
+    return frames_json
+
+
 def render_clip(sport_or_court: str | Court, out_path: str | Path, frames: int = 100,
                 seed: int = 0, size: tuple[int, int] = (1280, 720), fps: float = 25.0, *,
                 surface: str | None = None, people: bool = True, cuts: bool = True,
@@ -112,30 +174,8 @@ def render_clip(sport_or_court: str | Court, out_path: str | Path, frames: int =
         :class:`~fivepoint_sports.errors.CourtFileError` (a ValueError).
     """
     t_start = time.perf_counter()
-    if isinstance(frames, bool) or not isinstance(frames, (int, np.integer)) or frames < 1:
-        raise ValueError(f"`frames` must be an integer >= 1, got {frames!r}")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise ValueError(f"`seed` must be a non-negative integer, got {seed!r}")
-    try:
-        fps = float(fps)
-    except (TypeError, ValueError):
-        raise ValueError(f"`fps` must be a number, got {fps!r}") from None
-    if not 0 < fps <= 240:
-        raise ValueError(f"`fps` must be in (0, 240], got {fps}")
-    size = check_size(size)
-    out = Path(out_path)
-    if out.suffix.lower() != ".mp4":
-        raise ValueError(f"`out_path` must end in .mp4 (the codec is mp4v), got {str(out)!r}")
-    if not out.parent.is_dir():
-        raise ValueError(f"the output folder {str(out.parent)!r} does not exist; create it first")
-    court = load_court(sport_or_court) if isinstance(sport_or_court, (str, Path)) else \
-        sport_or_court
-    if not isinstance(court, Court):
-        raise ValueError(f"`sport_or_court` must be a court name or a Court, got "
-                         f"{type(sport_or_court).__name__}")
-    if surface is not None and surface not in court.surfaces:
-        raise ValueError(f"`surface` must be one of {', '.join(court.surfaces)} for "
-                         f"{court.name}, got {surface!r}")
+    fps, size, out = _check_clip_args(frames, seed, fps, size, out_path)
+    court = _clip_court(sport_or_court, surface)
     csv_path = out.with_name(out.stem + "_truth.csv")
     json_path = out.with_name(out.stem + "_truth.json")
 
@@ -143,24 +183,7 @@ def render_clip(sport_or_court: str | Court, out_path: str | Path, frames: int =
     crowd = simulate_people(court, path.play, fps, int(seed)) if people else None
     renderer = get_renderer(court, size, int(seed), surface)
     setup = time.perf_counter() - t_start
-    writer = cv2.VideoWriter(str(out), cv2.VideoWriter_fourcc(*"mp4v"), fps, size)
-    if not writer.isOpened():
-        raise OSError(f"cannot open a video writer for {out} (codec mp4v)")
-    frames_json = []
-    try:
-        with CameraCsvWriter(csv_path, extra_columns=("shot", "camera_name")) as table:
-            for i, cam in enumerate(path.cameras):
-                img, truth = renderer.render(cam, crowd[i] if crowd else None, i / fps,
-                                             _blur_vector(path, i), i, path.rig[i])
-                writer.write(img)
-                table.write(source=out.name, frame=i, time_s=i / fps, status="ok", camera=cam,
-                            n_points=truth.n_visible, reproj_rms_px=0.0, shot=int(path.shot[i]),
-                            camera_name=path.rig[i])
-                frames_json.append({"frame": i, "points": truth.to_json()})
-                if progress is not None:
-                    progress(i + 1, len(path))
-    finally:
-        writer.release()
+    frames_json = _write_frames(out, csv_path, renderer, path, crowd, fps, size, progress)
     doc = {"source": out.name, "court": court.name, "surface": renderer.surface,
            "size": list(size), "fps": fps, "seed": int(seed),
            "point_kinds": dict(court.point_kinds),

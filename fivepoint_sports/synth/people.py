@@ -94,10 +94,9 @@ class _Role:
     wander: float = 1.0
 
 
-def _cast(court: Court, rng: np.random.Generator) -> tuple[list[_Role], tuple[Kit, ...]]:
-    """The people of a sport (players, officials, ball kids, ...) with their kits and moves."""
-    sport = court.name.split("_")[0]
-    hl, hw = court.half_length, court.half_width
+def _kits(sport: str, rng: np.random.Generator) -> tuple[Kit, ...]:
+    """The kits, indexed by :attr:`_Role.kit`: the two teams' (random, distinct shirts), their
+    goalkeepers', the officials', the staff's (ball kids, line judges, photographers)."""
     shirts = list(KIT_SHIRTS)
     if sport == "soccer":
         shirts = [c for c in shirts if c != (60, 140, 30)]
@@ -110,123 +109,190 @@ def _cast(court: Court, rng: np.random.Generator) -> tuple[list[_Role], tuple[Ki
         (200, 80, 230), (30, 30, 30), (200, 80, 230))
     official = Kit((30, 30, 30), (30, 30, 30), (30, 30, 30), (20, 20, 20))
     staff = Kit((160, 110, 40), (50, 50, 50), (40, 40, 40))
-    kits = (kit_a, kit_b, gk_a, gk_b, official, staff)
+    return (kit_a, kit_b, gk_a, gk_b, official, staff)
+
+
+def _height(rng: np.random.Generator, lo: float, hi: float) -> float:
+    """A person's height (m), uniform in [lo, hi)."""
+    return float(rng.uniform(lo, hi))
+
+
+def _player(team: int, k: int) -> str:
+    """Player k's (from 0) id in team 0 (home) or 1 (away)."""
+    return f"{'home' if team == 0 else 'away'}_{k + 1}"
+
+
+def _chase(home: np.ndarray, pull: float, lo: np.ndarray, hi: np.ndarray
+           ) -> Callable[[np.ndarray], np.ndarray]:
+    """A target ``pull`` of the way from ``home`` (2,) to the play, kept in the box lo..hi."""
+    return lambda p: np.clip(home + pull * (p - home), lo, hi)
+
+
+def _fixed(x: float, y: float) -> Callable[[np.ndarray], np.ndarray]:
+    """A target that stays at (x, y) wherever the play is."""
+    return lambda p: np.array([x, y])
+
+
+def _soccer_cast(court: Court, rng: np.random.Generator) -> list[_Role]:
+    """Two elevens in a 4-4-2 chasing the play, the referee, the assistant referees running
+    along their touchlines' halves, photographers crouching behind the goal lines."""
+    hl, hw = court.half_length, court.half_width
+    form = [(-46, 0)] + [(-33, y) for y in (-24, -8, 8, 24)] + \
+           [(-15, y) for y in (-22, -7, 7, 22)] + [(-3, -8), (-3, 8)]
+    lo, hi = np.array([-hl, -hw]) + 1, np.array([hl, hw]) - 1
     roles: list[_Role] = []
-    h = lambda lo, hi: float(rng.uniform(lo, hi))  # noqa: E731
+    for team, sgn in ((0, 1.0), (1, -1.0)):
+        for k, (fx, fy) in enumerate(form):
+            home = np.array([sgn * fx * hl / 52.5, sgn * fy * hw / 34.0])
+            pull = 0.25 if k == 0 else 0.6
+            gk = k == 0
+            roles.append(_Role(_player(team, k), (2 + team) if gk else team,
+                               _height(rng, 1.70, 1.93), _chase(home, pull, lo, hi), 7.5,
+                               wander=0.5 if gk else 2.5))
+    roles.append(_Role("referee", 4, _height(rng, 1.72, 1.88), _chase(np.zeros(2), 0.85, lo, hi),
+                       7.0, wander=3.0))
+    for k, (sy, xr) in enumerate(((-1, (-hl, 0.0)), (1, (0.0, hl)))):
+        y = sy * (hw + 1.2)
+        roles.append(_Role(f"assistant_referee_{k + 1}", 4, _height(rng, 1.70, 1.86),
+                           lambda p, y=y, xr=xr: np.array([np.clip(p[0], *xr), y]), 6.0,
+                           wander=0.0))
+    for k in range(4):
+        x = (1 if k % 2 else -1) * (hl + 2.5)
+        y = (k // 2 * 2 - 1) * rng.uniform(5, 12)
+        roles.append(_Role(f"photographer_{k + 1}", 5, _height(rng, 1.65, 1.85), _fixed(x, y),
+                           0.0, crouch=0.8, wander=0))
+    return roles
 
-    def chase(home: np.ndarray, pull: float, lo: np.ndarray, hi: np.ndarray
-              ) -> Callable[[np.ndarray], np.ndarray]:
-        return lambda p: np.clip(home + pull * (p - home), lo, hi)
 
-    if sport == "soccer":
-        form = [(-46, 0)] + [(-33, y) for y in (-24, -8, 8, 24)] + \
-               [(-15, y) for y in (-22, -7, 7, 22)] + [(-3, -8), (-3, 8)]
-        lo, hi = np.array([-hl, -hw]) + 1, np.array([hl, hw]) - 1
-        for team, sgn in ((0, 1.0), (1, -1.0)):
-            for k, (fx, fy) in enumerate(form):
-                home = np.array([sgn * fx * hl / 52.5, sgn * fy * hw / 34.0])
-                pull = 0.25 if k == 0 else 0.6
-                gk = k == 0
-                roles.append(_Role(f"{'home' if team == 0 else 'away'}_{k + 1}",
-                                   (2 + team) if gk else team, h(1.70, 1.93),
-                                   chase(home, pull, lo, hi), 7.5, wander=0.5 if gk else 2.5))
-        roles.append(_Role("referee", 4, h(1.72, 1.88), chase(np.zeros(2), 0.85, lo, hi), 7.0,
-                           wander=3.0))
-        for k, (sy, xr) in enumerate(((-1, (-hl, 0.0)), (1, (0.0, hl)))):
-            y = sy * (hw + 1.2)
-            roles.append(_Role(f"assistant_referee_{k + 1}", 4, h(1.70, 1.86),
-                               lambda p, y=y, xr=xr: np.array([np.clip(p[0], *xr), y]), 6.0,
-                               wander=0.0))
-        for k in range(4):  # photographers crouching behind the goal lines
-            x = (1 if k % 2 else -1) * (hl + 2.5)
-            y = (k // 2 * 2 - 1) * rng.uniform(5, 12)
-            roles.append(_Role(f"photographer_{k + 1}", 5, h(1.65, 1.85),
-                               lambda p, x=x, y=y: np.array([x, y]), 0.0, crouch=0.8, wander=0))
-        return roles, kits
-    if sport == "tennis":
-        post_y = max((abs(p[1]) for n, p in court.keypoints.items() if "net_post" in n),
-                     default=hw + 0.9)
-        for k, sx in enumerate((-1.0, 1.0)):
-            base = sx * (hl + float(rng.uniform(0.3, 2.0)))
-            roles.append(_Role(f"player_{k + 1}", k, h(1.78, 1.98),
-                               lambda p, base=base: np.array([base, np.clip(0.7 * p[1], -hw, hw)]),
-                               6.0, wander=1.5))
-        spots = [(0.0, -(post_y + 0.7)), (0.0, post_y + 0.7)] + [
-            (sx * (hl + 5.2), sy * (hw + 2.6)) for sx in (-1, 1) for sy in (-1, 1)]
-        for k, (x, y) in enumerate(spots):
-            roles.append(_Role(f"ball_kid_{k + 1}", 5, h(1.35, 1.55),
-                               lambda p, x=x, y=y: np.array([x, y]), 0.0, crouch=0.7, wander=0))
-        for k, (x, y) in enumerate(((hl + 5.8, 0.0), (-(hl + 5.8), 0.0), (6.4, hw + 3.2),
-                                    (-6.4, -(hw + 3.2)), (hl + 5.8, hw - 1.4),
-                                    (-(hl + 5.8), -(hw - 1.4)))):
-            roles.append(_Role(f"line_judge_{k + 1}", 5, h(1.65, 1.85),
-                               lambda p, x=x, y=y: np.array([x, y]), 0.0, wander=0))
-        roles.append(_Role("umpire", 4, 1.8, lambda p: np.array([0.0, -(post_y + 1.45)]), 0.0,
-                           crouch=0.55, base_z=1.85, wander=0))
-        return roles, kits
-    if sport == "volleyball":
-        for team, sx in ((0, -1.0), (1, 1.0)):
-            for k, (fx, fy) in enumerate(((1.5, -3), (1.5, 0), (1.5, 3), (6.5, -3), (6.5, 0),
-                                          (6.5, 3))):
-                home = np.array([sx * fx, fy])
-                lo = np.array([min(sx * 0.4, sx * (hl + 2)), -hw - 1])
-                hi = np.array([max(sx * 0.4, sx * (hl + 2)), hw + 1])
-                roles.append(_Role(f"{'home' if team == 0 else 'away'}_{k + 1}", team,
-                                   h(1.85, 2.08), chase(home, 0.25, lo, hi), 4.5, wander=1.2))
-        roles.append(_Role("first_referee", 4, 1.8, lambda p: np.array([0.0, hw + 1.8]), 0.0,
-                           base_z=1.45, wander=0))
-        roles.append(_Role("second_referee", 4, h(1.7, 1.85),
-                           lambda p: np.array([0.3, -(hw + 1.5)]), 0.0, wander=0))
-        for k, (sx, sy) in enumerate(((-1, -1), (1, -1), (-1, 1), (1, 1))):
-            x, y = sx * (hl + 1.8), sy * (hw + 1.8)
-            roles.append(_Role(f"line_judge_{k + 1}", 5, h(1.65, 1.85),
-                               lambda p, x=x, y=y: np.array([x, y]), 0.0, wander=0))
-        return roles, kits
-    if sport == "basketball":
-        lo, hi = np.array([-hl, -hw]) + 0.3, np.array([hl, hw]) - 0.3
-        for team in (0, 1):
-            for k in range(5):
-                off = np.array([rng.uniform(-7, 0.5), rng.uniform(-6, 6)])
-                def near_basket(p: np.ndarray, off: np.ndarray = off) -> np.ndarray:
-                    side = 1.0 if p[0] >= 0 else -1.0  # the half where the ball is
-                    spot = np.array([side * (hl - 5.0 - off[0]), off[1]])
-                    return np.clip(0.75 * spot + 0.25 * p, lo, hi)
+def _tennis_cast(court: Court, rng: np.random.Generator) -> list[_Role]:
+    """Two players behind their baselines following the play across, ball kids at the net
+    posts and in the corners, line judges, the umpire in the chair."""
+    hl, hw = court.half_length, court.half_width
+    post_y = max((abs(p[1]) for n, p in court.keypoints.items() if "net_post" in n),
+                 default=hw + 0.9)
+    roles: list[_Role] = []
+    for k, sx in enumerate((-1.0, 1.0)):
+        base = sx * (hl + float(rng.uniform(0.3, 2.0)))
+        roles.append(_Role(f"player_{k + 1}", k, _height(rng, 1.78, 1.98),
+                           lambda p, base=base: np.array([base, np.clip(0.7 * p[1], -hw, hw)]),
+                           6.0, wander=1.5))
+    spots = [(0.0, -(post_y + 0.7)), (0.0, post_y + 0.7)] + [
+        (sx * (hl + 5.2), sy * (hw + 2.6)) for sx in (-1, 1) for sy in (-1, 1)]
+    for k, (x, y) in enumerate(spots):
+        roles.append(_Role(f"ball_kid_{k + 1}", 5, _height(rng, 1.35, 1.55), _fixed(x, y), 0.0,
+                           crouch=0.7, wander=0))
+    for k, (x, y) in enumerate(((hl + 5.8, 0.0), (-(hl + 5.8), 0.0), (6.4, hw + 3.2),
+                                (-6.4, -(hw + 3.2)), (hl + 5.8, hw - 1.4),
+                                (-(hl + 5.8), -(hw - 1.4)))):
+        roles.append(_Role(f"line_judge_{k + 1}", 5, _height(rng, 1.65, 1.85), _fixed(x, y),
+                           0.0, wander=0))
+    roles.append(_Role("umpire", 4, 1.8, _fixed(0.0, -(post_y + 1.45)), 0.0, crouch=0.55,
+                       base_z=1.85, wander=0))
+    return roles
 
-                roles.append(_Role(f"{'home' if team == 0 else 'away'}_{k + 1}", team,
-                                   h(1.85, 2.15), near_basket, 7.0, wander=2.0))
-        for k in range(3):
-            off = rng.uniform(-1, 1) * np.array([6.0, 0.0])
-            y = (1 if k == 1 else -1) * (hw + 0.5)
-            roles.append(_Role(f"referee_{k + 1}", 4, h(1.72, 1.9),
-                               lambda p, off=off, y=y: np.array([np.clip(p[0] + off[0], -hl, hl),
-                                                                 y]), 6.0, wander=1.0))
-        return roles, kits
-    if sport == "badminton":
-        doubles = rng.random() < 0.5
-        for team, sx in ((0, -1.0), (1, 1.0)):
-            for k in range(2 if doubles else 1):
-                home = np.array([sx * (3.2 + 1.2 * k), (k - 0.5) * 1.6 if doubles else 0.0])
-                lo = np.array([min(sx * 0.8, sx * (hl + 0.5)), -hw - 0.3])
-                hi = np.array([max(sx * 0.8, sx * (hl + 0.5)), hw + 0.3])
-                roles.append(_Role(f"{'home' if team == 0 else 'away'}_{k + 1}", team,
-                                   h(1.68, 1.92), chase(home, 0.3, lo, hi), 4.0, wander=1.3))
-        roles.append(_Role("umpire", 4, 1.8, lambda p: np.array([0.0, -(hw + 1.6)]), 0.0,
-                           crouch=0.55, base_z=1.2, wander=0))
-        roles.append(_Role("service_judge", 4, h(1.65, 1.85),
-                           lambda p: np.array([0.0, hw + 1.2]), 0.0, crouch=0.5, wander=0))
-        for k, (x, y) in enumerate(((-(hl + 1.5), 0.0), (hl + 1.5, 0.0), (-3.3, hw + 1.4),
-                                    (3.3, -(hw + 1.4)))):
-            roles.append(_Role(f"line_judge_{k + 1}", 5, h(1.65, 1.85),
-                               lambda p, x=x, y=y: np.array([x, y]), 0.0, crouch=0.5, wander=0))
-        return roles, kits
-    # generic: two teams scattered over the court
+
+def _volleyball_cast(court: Court, rng: np.random.Generator) -> list[_Role]:
+    """Two sixes in their halves (front and back row), the first referee on the stand, the
+    second referee, four line judges at the corners."""
+    hl, hw = court.half_length, court.half_width
+    roles: list[_Role] = []
+    for team, sx in ((0, -1.0), (1, 1.0)):
+        for k, (fx, fy) in enumerate(((1.5, -3), (1.5, 0), (1.5, 3), (6.5, -3), (6.5, 0),
+                                      (6.5, 3))):
+            home = np.array([sx * fx, fy])
+            lo = np.array([min(sx * 0.4, sx * (hl + 2)), -hw - 1])
+            hi = np.array([max(sx * 0.4, sx * (hl + 2)), hw + 1])
+            roles.append(_Role(_player(team, k), team, _height(rng, 1.85, 2.08),
+                               _chase(home, 0.25, lo, hi), 4.5, wander=1.2))
+    roles.append(_Role("first_referee", 4, 1.8, _fixed(0.0, hw + 1.8), 0.0, base_z=1.45,
+                       wander=0))
+    roles.append(_Role("second_referee", 4, _height(rng, 1.7, 1.85), _fixed(0.3, -(hw + 1.5)),
+                       0.0, wander=0))
+    for k, (sx, sy) in enumerate(((-1, -1), (1, -1), (-1, 1), (1, 1))):
+        x, y = sx * (hl + 1.8), sy * (hw + 1.8)
+        roles.append(_Role(f"line_judge_{k + 1}", 5, _height(rng, 1.65, 1.85), _fixed(x, y),
+                           0.0, wander=0))
+    return roles
+
+
+def _basketball_cast(court: Court, rng: np.random.Generator) -> list[_Role]:
+    """Two fives gathering near the basket of the half where the ball is, three referees
+    along the sidelines."""
+    hl, hw = court.half_length, court.half_width
+    lo, hi = np.array([-hl, -hw]) + 0.3, np.array([hl, hw]) - 0.3
+    roles: list[_Role] = []
+    for team in (0, 1):
+        for k in range(5):
+            off = np.array([rng.uniform(-7, 0.5), rng.uniform(-6, 6)])
+
+            def near_basket(p: np.ndarray, off: np.ndarray = off) -> np.ndarray:
+                side = 1.0 if p[0] >= 0 else -1.0  # the half where the ball is
+                spot = np.array([side * (hl - 5.0 - off[0]), off[1]])
+                return np.clip(0.75 * spot + 0.25 * p, lo, hi)
+
+            roles.append(_Role(_player(team, k), team, _height(rng, 1.85, 2.15), near_basket,
+                               7.0, wander=2.0))
+    for k in range(3):
+        off = rng.uniform(-1, 1) * np.array([6.0, 0.0])
+        y = (1 if k == 1 else -1) * (hw + 0.5)
+        roles.append(_Role(f"referee_{k + 1}", 4, _height(rng, 1.72, 1.9),
+                           lambda p, off=off, y=y: np.array([np.clip(p[0] + off[0], -hl, hl),
+                                                             y]), 6.0, wander=1.0))
+    return roles
+
+
+def _badminton_cast(court: Court, rng: np.random.Generator) -> list[_Role]:
+    """Singles or doubles (even odds), the umpire in the chair, the service judge, four line
+    judges, all seated."""
+    hl, hw = court.half_length, court.half_width
+    doubles = rng.random() < 0.5
+    roles: list[_Role] = []
+    for team, sx in ((0, -1.0), (1, 1.0)):
+        for k in range(2 if doubles else 1):
+            home = np.array([sx * (3.2 + 1.2 * k), (k - 0.5) * 1.6 if doubles else 0.0])
+            lo = np.array([min(sx * 0.8, sx * (hl + 0.5)), -hw - 0.3])
+            hi = np.array([max(sx * 0.8, sx * (hl + 0.5)), hw + 0.3])
+            roles.append(_Role(_player(team, k), team, _height(rng, 1.68, 1.92),
+                               _chase(home, 0.3, lo, hi), 4.0, wander=1.3))
+    roles.append(_Role("umpire", 4, 1.8, _fixed(0.0, -(hw + 1.6)), 0.0, crouch=0.55, base_z=1.2,
+                       wander=0))
+    roles.append(_Role("service_judge", 4, _height(rng, 1.65, 1.85), _fixed(0.0, hw + 1.2), 0.0,
+                       crouch=0.5, wander=0))
+    for k, (x, y) in enumerate(((-(hl + 1.5), 0.0), (hl + 1.5, 0.0), (-3.3, hw + 1.4),
+                                (3.3, -(hw + 1.4)))):
+        roles.append(_Role(f"line_judge_{k + 1}", 5, _height(rng, 1.65, 1.85), _fixed(x, y),
+                           0.0, crouch=0.5, wander=0))
+    return roles
+
+
+def _generic_cast(court: Court, rng: np.random.Generator) -> list[_Role]:
+    """Any other court: two teams of five scattered over it, chasing the play."""
+    hl, hw = court.half_length, court.half_width
+    roles: list[_Role] = []
     for team in (0, 1):
         for k in range(5):
             home = np.array([(team * 2 - 1) * rng.uniform(0.1, 0.8) * hl,
                              rng.uniform(-0.8, 0.8) * hw])
-            roles.append(_Role(f"{'home' if team == 0 else 'away'}_{k + 1}", team, h(1.7, 1.95),
-                               chase(home, 0.3, -np.array([hl, hw]), np.array([hl, hw])), 5.0))
-    return roles, kits
+            roles.append(_Role(_player(team, k), team, _height(rng, 1.7, 1.95),
+                               _chase(home, 0.3, -np.array([hl, hw]), np.array([hl, hw])), 5.0))
+    return roles
+
+
+#: who is on and around the court, per sport (others: :func:`_generic_cast`)
+_CASTS: dict[str, Callable[[Court, np.random.Generator], list[_Role]]] = {
+    "soccer": _soccer_cast,
+    "tennis": _tennis_cast,
+    "volleyball": _volleyball_cast,
+    "basketball": _basketball_cast,
+    "badminton": _badminton_cast,
+}
+
+
+def _cast(court: Court, rng: np.random.Generator) -> tuple[list[_Role], tuple[Kit, ...]]:
+    """The people of a sport (players, officials, ball kids, ...) with their kits and moves."""
+    sport = court.name.split("_")[0]
+    kits = _kits(sport, rng)
+    return _CASTS.get(sport, _generic_cast)(court, rng), kits
 
 
 def simulate_people(court: Court, play: np.ndarray, fps: float, seed: int = 0) -> list[People]:
@@ -304,24 +370,36 @@ class Figures:
                                                                        for k in (14, 15, 16)]
 
 
-def figures(people: People, cam: Camera) -> Figures:
-    """Pose every person for this camera: a billboard in the vertical plane across the view,
-    legs and arms swinging with the gait phase (the swing shows as much as the run crosses the
-    view), knees bent by speed and crouch, feet on the ground (or on ``base_z``)."""
-    P = len(people)
-    H = people.height
+def _billboards(people: People, cam: Camera) -> tuple[np.ndarray, np.ndarray]:
+    """Each person's billboard: ``base`` (P, 3) the feet's point and ``right`` (P, 3) the
+    horizontal unit vector across the camera's view of them."""
     base = np.column_stack([people.xy, people.base_z])
     view = base[:, :2] - cam.centre[:2]
     view /= np.maximum(np.linalg.norm(view, axis=1, keepdims=True), 1e-9)
-    right = np.column_stack([view[:, 1], -view[:, 0], np.zeros(P)])
+    right = np.column_stack([view[:, 1], -view[:, 0], np.zeros(len(people))])
+    return base, right
+
+
+def _swing(people: People, right: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(P,) each: ``fwd`` the billboard's side (+-1) the person runs towards, ``cross`` how
+    much of the run crosses the view (0-1), ``A`` the limbs' swing (rad), which grows with
+    speed and shows as much as the run crosses the view; ``right`` (P, 3) from
+    :func:`_billboards`."""
     speed = np.linalg.norm(people.velocity, axis=1)
     along = (people.velocity * right[:, :2]).sum(1)
     fwd = np.where(np.abs(along) > 0.05, np.sign(along), 1.0)
     cross = np.where(speed > 0.2, np.abs(along) / np.maximum(speed, 1e-9), 0.0)
     A = np.clip(speed / 7.0, 0, 1) * 0.65 * (0.35 + 0.65 * cross)
-    c, phi = people.crouch, people.phase
+    return fwd, cross, A
+
+
+def _leg_joints(people: People, fwd: np.ndarray, A: np.ndarray
+                ) -> tuple[list[np.ndarray], list[np.ndarray]]:
+    """Knees and ankles (P, 2) of both legs, billboard (across, up) offsets from the hip: the
+    legs half a gait cycle apart, knees bent by the swing ``A`` (P,) and the crouch; ``fwd``
+    (P,) from :func:`_swing`."""
+    H, c, phi = people.height, people.crouch, people.phase
     thigh, shin = 0.245 * H, 0.235 * H
-    # 2-D joints (s across, z up) relative to the feet's base point
     knees, ankles = [], []
     for k in (0.0, math.pi):
         th = fwd * (A * np.sin(phi + k) + c * 1.25)
@@ -329,6 +407,20 @@ def figures(people: People, cam: Camera) -> Figures:
         sh = th - fwd * flex
         knees.append(np.stack([thigh * np.sin(th), -thigh * np.cos(th)], -1))
         ankles.append(knees[-1] + np.stack([shin * np.sin(sh), -shin * np.cos(sh)], -1))
+    return knees, ankles
+
+
+def figures(people: People, cam: Camera) -> Figures:
+    """Pose every person for this camera: a billboard in the vertical plane across the view,
+    legs and arms swinging with the gait phase (the swing shows as much as the run crosses the
+    view), knees bent by speed and crouch, feet on the ground (or on ``base_z``)."""
+    P = len(people)
+    H = people.height
+    base, right = _billboards(people, cam)
+    fwd, cross, A = _swing(people, right)
+    c, phi = people.crouch, people.phase
+    # 2-D joints (s across, z up) relative to the feet's base point
+    knees, ankles = _leg_joints(people, fwd, A)
     hip_z = -np.minimum(ankles[0][:, 1], ankles[1][:, 1]) + 0.04 * H  # lowest ankle 4 % up
     lean = fwd * (0.03 * A + 0.12 * c) * H
     sh_w = 0.115 * H * (1 - 0.45 * cross)

@@ -214,6 +214,116 @@ class _Look:
     gain: np.ndarray
 
 
+def _goal_nets(obj: ReferenceObject, rng: np.random.Generator) -> list[dict[str, Any]]:
+    """A goal's net as meshes, back, roof and sides in this order: the back 1.8-2.3 m behind
+    the goal line on the ground and 0.9-1.6 m behind it at the crossbar's height."""
+    pts = np.array([p for cyl in obj.cylinders for p in cyl[:2]])
+    gx = float(np.median(pts[:, 0]))
+    y0, y1, zt = pts[:, 1].min(), pts[:, 1].max(), pts[:, 2].max()
+    sgn = math.copysign(1.0, gx)
+    dt, db = float(rng.uniform(0.9, 1.6)), float(rng.uniform(1.8, 2.3))
+
+    def top(y: float) -> np.ndarray:
+        return np.array([gx, y, zt])
+
+    quads = [
+        np.array([[gx + sgn * db, y0, 0], [gx + sgn * db, y1, 0],
+                  [gx + sgn * dt, y1, zt], [gx + sgn * dt, y0, zt]]),  # back
+        np.array([top(y0), top(y1), top(y1) + [sgn * dt, 0, 0],
+                  top(y0) + [sgn * dt, 0, 0]]),  # roof
+    ] + [np.array([[gx, y, 0], [gx + sgn * db, y, 0], [gx + sgn * dt, y, zt],
+                   [gx, y, zt]]) for y in (y0, y1)]  # sides
+    return [dict(kind="mesh", quad=q, owner=obj.name, colour=(235, 235, 235), cell=0.12,
+                 alpha=0.55, diamond=True) for q in quads]
+
+
+def _soccer_extras(court: Court, team_colours: list[BGR]) -> list[dict[str, Any]]:
+    """Corner flags: a pole 1.55 m high and its flag at each corner of the field."""
+    out: list[dict[str, Any]] = []
+    corners = [n for n, k in court.point_kinds.items() if n.endswith("_corner")
+               and k == "junction" and "area" not in n]
+    for n in corners:
+        x, y, _ = court.keypoints[n]
+        out.append(dict(kind="cylinder", base=np.array([x, y, 0.0]),
+                        top=np.array([x, y, 1.55]), radius=0.02, colour=(40, 200, 240),
+                        owner=f"corner_flag_{n}", stripes=None))
+        out.append(dict(kind="flag", at=np.array([x, y, 1.55]), owner=f"corner_flag_{n}",
+                        colour=(40, 60, 230)))
+    return out
+
+
+def _basketball_extras(court: Court, team_colours: list[BGR]) -> list[dict[str, Any]]:
+    """The stanchions holding the backboards (a padded base 1.5 m behind the end line, an arm
+    over to the board) and the scorer's table."""
+    hl, hw = court.half_length, court.half_width
+    out: list[dict[str, Any]] = []
+    for obj in court.objects:
+        if obj.kind != "backboard" or not obj.quads:
+            continue
+        q = obj.quads[0]
+        bx = float(q[:, 0].mean())
+        sgn = math.copysign(1.0, bx)
+        base_x = sgn * (hl + 1.5)
+        base = np.array([base_x, 0.0, 0.0])
+        out.append(dict(kind="box", centre=base + [0, 0, 0.55], size=(1.3, 1.1, 1.1),
+                        colour=(120, 60, 20), owner=obj.name))
+        top = np.array([base_x, 0.0, 1.1])
+        arm = np.array([bx + sgn * 0.35, 0.0, float(q[:, 2].max()) + 0.1])
+        out.append(dict(kind="cylinder", base=top, top=arm, radius=0.11,
+                        colour=(60, 60, 64), owner=obj.name, stripes=None))
+        out.append(dict(kind="cylinder", base=arm, top=arm - [sgn * 0.3, 0, 0.45],
+                        radius=0.06, colour=(60, 60, 64), owner=obj.name, stripes=None))
+    out.append(dict(kind="box", centre=np.array([0.0, -(hw + 2.2), 0.4]),
+                    size=(7.0, 0.7, 0.8), colour=(35, 35, 40), owner="scorers_table",
+                    venue=True))
+    return out
+
+
+def _volleyball_extras(court: Court, team_colours: list[BGR]) -> list[dict[str, Any]]:
+    """Pads (in the second team's colour) round the net posts, the first referee's stand, the
+    scorer's table."""
+    hw = court.half_width
+    out: list[dict[str, Any]] = []
+    pad = tuple(int(c) for c in team_colours[1])
+    for obj in court.objects:
+        if obj.kind == "net_post":
+            for base, _top, _r in obj.cylinders:
+                out.append(dict(kind="cylinder", base=base, top=base + [0, 0, 2.0],
+                                radius=0.13, colour=pad, owner=obj.name, stripes=None))
+    out.append(dict(kind="box", centre=np.array([0.0, hw + 1.8, 0.72]),
+                    size=(0.7, 0.8, 1.45), colour=(120, 120, 125), owner="referee_stand"))
+    out.append(dict(kind="box", centre=np.array([0.0, -(hw + 3.6), 0.4]),
+                    size=(3.0, 0.6, 0.8), colour=(140, 60, 30), owner="scorers_table",
+                    venue=True))
+    return out
+
+
+def _tennis_extras(court: Court, team_colours: list[BGR]) -> list[dict[str, Any]]:
+    """The umpire's chair beyond a net post, the net's centre strap."""
+    hw = court.half_width
+    post_y = max((abs(p[1]) for n, p in court.keypoints.items() if "net_post" in n),
+                 default=hw + 0.9)
+    return [dict(kind="box", centre=np.array([0.0, -(post_y + 1.45), 0.93]),
+                 size=(0.7, 0.7, 1.85), colour=(40, 80, 40), owner="umpire_chair"),
+            dict(kind="strap", owner="net")]
+
+
+def _badminton_extras(court: Court, team_colours: list[BGR]) -> list[dict[str, Any]]:
+    """The umpire's chair beside the net."""
+    return [dict(kind="box", centre=np.array([0.0, -(court.half_width + 1.6), 0.6]),
+                 size=(0.7, 0.7, 1.2), colour=(60, 60, 60), owner="umpire_chair")]
+
+
+#: per sport, what broadcasts show that the court model does not hold (besides goal nets)
+_SPORT_EXTRAS: dict[str, Callable[[Court, list[BGR]], list[dict[str, Any]]]] = {
+    "soccer": _soccer_extras,
+    "basketball": _basketball_extras,
+    "volleyball": _volleyball_extras,
+    "tennis": _tennis_extras,
+    "badminton": _badminton_extras,
+}
+
+
 class Renderer:
     """Renders frames of one court: builds the textures and the venue once (deterministic by
     ``seed``), then :meth:`render` draws any camera and people.
@@ -316,81 +426,13 @@ class Renderer:
     def _extras(self, rng: np.random.Generator) -> list[dict[str, Any]]:
         """Things the court model does not hold but broadcasts show: goal nets, corner flags,
         basketball stanchions, umpire chairs, referee stands, scorer's tables, pads."""
-        court, sport = self.court, self.sport
-        hl, hw = court.half_length, court.half_width
         out: list[dict[str, Any]] = []
-        for obj in court.objects:
+        for obj in self.court.objects:
             if obj.kind == "goal" and obj.cylinders:
-                pts = np.array([p for cyl in obj.cylinders for p in cyl[:2]])
-                gx = float(np.median(pts[:, 0]))
-                y0, y1, zt = pts[:, 1].min(), pts[:, 1].max(), pts[:, 2].max()
-                sgn = math.copysign(1.0, gx)
-                dt, db = float(rng.uniform(0.9, 1.6)), float(rng.uniform(1.8, 2.3))
-                def top(y: float, gx: float = gx, zt: float = zt) -> np.ndarray:
-                    return np.array([gx, y, zt])
-
-                quads = [
-                    np.array([[gx + sgn * db, y0, 0], [gx + sgn * db, y1, 0],
-                              [gx + sgn * dt, y1, zt], [gx + sgn * dt, y0, zt]]),  # back
-                    np.array([top(y0), top(y1), top(y1) + [sgn * dt, 0, 0],
-                              top(y0) + [sgn * dt, 0, 0]]),  # roof
-                ] + [np.array([[gx, y, 0], [gx + sgn * db, y, 0], [gx + sgn * dt, y, zt],
-                               [gx, y, zt]]) for y in (y0, y1)]  # sides
-                for q in quads:
-                    out.append(dict(kind="mesh", quad=q, owner=obj.name, colour=(235, 235, 235),
-                                    cell=0.12, alpha=0.55, diamond=True))
-        if sport == "soccer":
-            corners = [n for n, k in court.point_kinds.items() if n.endswith("_corner")
-                       and k == "junction" and "area" not in n]
-            for n in corners:
-                x, y, _ = court.keypoints[n]
-                out.append(dict(kind="cylinder", base=np.array([x, y, 0.0]),
-                                top=np.array([x, y, 1.55]), radius=0.02, colour=(40, 200, 240),
-                                owner=f"corner_flag_{n}", stripes=None))
-                out.append(dict(kind="flag", at=np.array([x, y, 1.55]), owner=f"corner_flag_{n}",
-                                colour=(40, 60, 230)))
-        if sport == "basketball":
-            for obj in court.objects:
-                if obj.kind != "backboard" or not obj.quads:
-                    continue
-                q = obj.quads[0]
-                bx = float(q[:, 0].mean())
-                sgn = math.copysign(1.0, bx)
-                base_x = sgn * (hl + 1.5)
-                base = np.array([base_x, 0.0, 0.0])
-                out.append(dict(kind="box", centre=base + [0, 0, 0.55], size=(1.3, 1.1, 1.1),
-                                colour=(120, 60, 20), owner=obj.name))
-                top = np.array([base_x, 0.0, 1.1])
-                arm = np.array([bx + sgn * 0.35, 0.0, float(q[:, 2].max()) + 0.1])
-                out.append(dict(kind="cylinder", base=top, top=arm, radius=0.11,
-                                colour=(60, 60, 64), owner=obj.name, stripes=None))
-                out.append(dict(kind="cylinder", base=arm, top=arm - [sgn * 0.3, 0, 0.45],
-                                radius=0.06, colour=(60, 60, 64), owner=obj.name, stripes=None))
-            out.append(dict(kind="box", centre=np.array([0.0, -(hw + 2.2), 0.4]),
-                            size=(7.0, 0.7, 0.8), colour=(35, 35, 40), owner="scorers_table",
-                            venue=True))
-        if sport == "volleyball":
-            pad = tuple(int(c) for c in self.team_colours[1])
-            for obj in court.objects:
-                if obj.kind == "net_post":
-                    for base, _top, _r in obj.cylinders:
-                        out.append(dict(kind="cylinder", base=base, top=base + [0, 0, 2.0],
-                                        radius=0.13, colour=pad, owner=obj.name, stripes=None))
-            out.append(dict(kind="box", centre=np.array([0.0, hw + 1.8, 0.72]),
-                            size=(0.7, 0.8, 1.45), colour=(120, 120, 125),
-                            owner="referee_stand"))
-            out.append(dict(kind="box", centre=np.array([0.0, -(hw + 3.6), 0.4]),
-                            size=(3.0, 0.6, 0.8), colour=(140, 60, 30), owner="scorers_table",
-                            venue=True))
-        if sport == "tennis":
-            post_y = max((abs(p[1]) for n, p in court.keypoints.items() if "net_post" in n),
-                         default=hw + 0.9)
-            out.append(dict(kind="box", centre=np.array([0.0, -(post_y + 1.45), 0.93]),
-                            size=(0.7, 0.7, 1.85), colour=(40, 80, 40), owner="umpire_chair"))
-            out.append(dict(kind="strap", owner="net"))
-        if sport == "badminton":
-            out.append(dict(kind="box", centre=np.array([0.0, -(hw + 1.6), 0.6]),
-                            size=(0.7, 0.7, 1.2), colour=(60, 60, 60), owner="umpire_chair"))
+                out += _goal_nets(obj, rng)
+        sport_extras = _SPORT_EXTRAS.get(self.sport)
+        if sport_extras is not None:
+            out += sport_extras(self.court, self.team_colours)
         return out
 
     def _lights(self, rng: np.random.Generator) -> list[tuple[np.ndarray, float, float]]:

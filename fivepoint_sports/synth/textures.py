@@ -209,158 +209,312 @@ def ground_texture(court: Court, venue: Venue, surface: str, rng: np.random.Gene
 
     Texel (i, j) (level 0) is centred on court point (x0 + i s, y1 - j s): +X right, +Y up.
     """
+    g = _ground_grid(court, venue)
+    style = surface_style(court, surface)
+    look = _LOOKS[style]
+    img = _surface_colours(court, surface, style, g)
+    _floor_graphics(img, court, style, g.tex, rng, team_colours, g.s)
+    fields = _GroundFields(smooth=np.zeros((g.Hl, g.Wl), np.float32),
+                           shade=np.ones((g.Hl, g.Wl), np.float32),
+                           wear=np.zeros((g.Hl, g.Wl), np.float32),
+                           sharp=np.zeros((1, g.W), np.float32))
+    look.shading(fields, court, style, g, rng)
+    _bake_lighting(fields.shade, court, venue, g, rng)
+    lines = _court_lines(court, venue, style, g, rng)
+    fields.smooth += 1.0
+    planks = _plank_layout(look.planks, g, rng) if look.planks else None
+    _shade_strips(img, g, fields, lines, look, planks, rng)
+    return GroundPaint(Pyramid.build(img, g.T0), (-g.X, g.X, -g.Y, g.Y))
+
+
+@dataclass(frozen=True)
+class _GroundGrid:
+    """Where the ground texture's texels lie.  Level 0 is ``H`` x ``W`` texels ``s`` m apart,
+    texel (i, j) on court point (i s - X, Y - j s); ``T0`` maps texels to court metres.
+
+    Smooth fields are evaluated on a coarse grid (``Hl``, ``Wl``) of every ``k``-th texel and
+    upsampled (far cheaper than per texel): ``xl`` (1, Wl) and ``yl`` (Hl, 1) are its court
+    coordinates, ``xs`` (1, W) and ``ys`` (H, 1) those of the full-resolution texels.
+    """
+
+    s: float
+    X: float
+    Y: float
+    W: int
+    H: int
+    T0: np.ndarray
+    to_tex: np.ndarray
+    k: int
+    Hl: int
+    Wl: int
+    xl: np.ndarray
+    yl: np.ndarray
+    xs: np.ndarray
+    ys: np.ndarray
+
+    def tex(self, P: Any) -> np.ndarray:
+        """Court points (any shape holding (x, y) pairs) -> (N, 2) level-0 texel coordinates."""
+        P = np.asarray(P, dtype=float).reshape(-1, 2)
+        return P @ self.to_tex[:2, :2].T + self.to_tex[:2, 2]
+
+    def noise(self, rng: np.random.Generator, m: float) -> np.ndarray:
+        """(Hl, Wl) smooth noise on the coarse grid with features about ``m`` metres across."""
+        return low_frequency_field(rng, (self.Hl, self.Wl),
+                                   (int(2 * self.Y / m) + 2, int(2 * self.X / m) + 2))
+
+
+def _ground_grid(court: Court, venue: Venue, k: int = 8) -> _GroundGrid:
+    """The texel grid covering the court and the venue's ground margin, ``venue.texel_m`` apart,
+    with its coarse grid ``k`` texels apart."""
     s = venue.texel_m
     mx, my = venue.ground_margin
     X, Y = court.half_length + mx, court.half_width + my
     W, H = int(math.ceil(2 * X / s)) + 1, int(math.ceil(2 * Y / s)) + 1
     T0 = np.array([[s, 0.0, -X], [0.0, -s, Y], [0.0, 0.0, 1.0]])
-    to_tex = np.linalg.inv(T0)
-    style = surface_style(court, surface)
-    surf = court.surfaces.get(surface, court.surface)
-    hl, hw = court.half_length, court.half_width
-
-    def tex(P: np.ndarray) -> np.ndarray:
-        P = np.asarray(P, dtype=float).reshape(-1, 2)
-        return P @ to_tex[:2, :2].T + to_tex[:2, 2]
-
-    img = np.empty((H, W, 3), np.uint8)
-    img[:] = bgr(surf.surround)
-    playing = np.array([[-hl, -hw], [hl, -hw], [hl, hw], [-hl, hw]])
-    if style == "mat":  # a mat reaching 2 m beyond the lines on a wooden floor
-        img[:] = (96, 148, 196)
-        fill_polygon(img, tex(playing * [1 + 2.0 / hl, 1 + 2.0 / hw]), bgr(surf.surround))
-    fill_polygon(img, tex(playing), bgr(surf.playing))
-    _floor_graphics(img, court, style, tex, rng, team_colours, s)
-
-    # shading: a multiplicative gain field and a wear tint, per style.  Smooth terms are
-    # evaluated on a grid 8 texels apart and upsampled; sharp ones (stripes, planks, grain) at
-    # full resolution, as 1-D profiles where they can be.
-    k = 8
     Hl, Wl = (H + k - 1) // k + 1, (W + k - 1) // k + 1
     xl = (np.arange(Wl, dtype=np.float32) * k * s - X)[None, :]
     yl = (Y - np.arange(Hl, dtype=np.float32) * k * s)[:, None]
     xs = (np.arange(W, dtype=np.float32) * s - X)[None, :]
     ys = (Y - np.arange(H, dtype=np.float32) * s)[:, None]
+    return _GroundGrid(s, X, Y, W, H, T0, np.linalg.inv(T0), k, Hl, Wl, xl, yl, xs, ys)
 
-    def noise_l(m: float) -> np.ndarray:
-        """Low-resolution smooth noise with features about ``m`` metres across."""
-        return low_frequency_field(rng, (Hl, Wl), (int(2 * Y / m) + 2, int(2 * X / m) + 2))
 
-    smooth = np.zeros((Hl, Wl), np.float32)  # additive gain
-    shade = np.ones((Hl, Wl), np.float32)  # multiplicative light
-    wear_l = np.zeros((Hl, Wl), np.float32)
-    grain_amp = {"grass": 0.10, "grass_court": 0.08, "hard": 0.05, "clay": 0.06, "wood": 0.04,
-                 "painted_wood": 0.03, "mat": 0.03}[style]
-    sharp = np.zeros((1, W), np.float32)  # a profile along x
-    if style in ("grass", "grass_court"):
-        stripe = court.length / (18 if style == "grass" else 10)
-        band = np.floor((xs + hl) / stripe) % 2
-        sign = 1.0 if rng.random() < 0.5 else -1.0
-        sharp = sharp + sign * 0.06 * (band * 2 - 1)
-        if style == "grass" and rng.random() < 0.35:  # a cross pattern
-            smooth += 0.03 * ((np.floor((yl + hw) / (court.width / 10)) % 2) * 2 - 1)
-        smooth += 0.045 * noise_l(6.0) + 0.03 * noise_l(1.5)
-        patches = noise_l(3.0)
-        for cx, cy, rx, ry in ((hl - 4.0, 0.0, 6.0, 5.0), (-hl + 4.0, 0.0, 6.0, 5.0),
-                               (0.0, 0.0, 5.0, 7.0), (hl - 11.0, 0.0, 3.0, 3.0),
-                               (-hl + 11.0, 0.0, 3.0, 3.0)):
-            if style == "grass_court":
-                cx, rx, ry = math.copysign(hl + 0.5, cx) if cx else 0.0, 2.0, hw * 0.6
-            d = ((xl - cx) / rx) ** 2 + ((yl - cy) / ry) ** 2
-            wear_l += np.exp(-d) * float(rng.uniform(0.3, 0.7))
-        wear_l = np.clip(wear_l * (0.6 + 0.5 * patches), 0, 0.8)
-    elif style == "hard":
-        smooth += 0.03 * noise_l(4.0) + 0.02 * noise_l(0.8)
-        for sx in (-1, 1):  # scuffed baseline areas
-            d = ((xl - sx * hl) / 2.5) ** 2 + (yl / (hw * 0.7)) ** 2
-            smooth -= 0.05 * np.exp(-d) * (0.5 + 0.5 * noise_l(0.5))
-    elif style == "clay":
-        smooth += 0.05 * noise_l(3.0)
-        for sx in (-1, 1):
-            d = ((xl - sx * hl) / 3.0) ** 2 + (yl / (hw * 0.8)) ** 2
-            smooth -= 0.08 * np.exp(-d) * (0.6 + 0.4 * noise_l(0.6))
-    elif style in ("wood", "painted_wood", "mat"):
-        # varnish sheen: reflections of the arena lights, a grid of soft bright spots
-        for lx in np.arange(-hl, hl + 0.1, court.length / 4):
-            for ly in (-hw * 0.6, hw * 0.6):
-                smooth += 0.07 * np.exp(-(((xl - lx) / 3.0) ** 2 + ((yl - ly) / 2.0) ** 2))
-        smooth += 0.02 * noise_l(3.0)
-    # baked lighting: the shadow of a stand or a roof across part of an outdoor court, or the
-    # arena's lights pooling on the court and falling off beyond it
+def _surface_colours(court: Court, surface: str, style: str, g: _GroundGrid) -> np.ndarray:
+    """(H, W, 3) BGR flat colours of the ground: the surround and the playing area (for a mat,
+    a mat reaching 2 m beyond the lines on a wooden floor)."""
+    surf = court.surfaces.get(surface, court.surface)
+    hl, hw = court.half_length, court.half_width
+    img = np.empty((g.H, g.W, 3), np.uint8)
+    img[:] = bgr(surf.surround)
+    playing = np.array([[-hl, -hw], [hl, -hw], [hl, hw], [-hl, hw]])
+    if style == "mat":
+        img[:] = (96, 148, 196)
+        fill_polygon(img, g.tex(playing * [1 + 2.0 / hl, 1 + 2.0 / hw]), bgr(surf.surround))
+    fill_polygon(img, g.tex(playing), bgr(surf.playing))
+    return img
+
+
+@dataclass
+class _GroundFields:
+    """The ground's shading.  On the coarse grid (Hl, Wl): ``smooth`` an additive gain,
+    ``shade`` a multiplicative light, ``wear`` the tint towards worn grass (0-1); ``sharp``
+    (1, W) a full-resolution gain profile along x (mowing stripes).  Sharp terms that are not
+    profiles (planks, grain) are made strip by strip (:func:`_strip_gain`)."""
+
+    smooth: np.ndarray
+    shade: np.ndarray
+    wear: np.ndarray
+    sharp: np.ndarray
+
+
+def _shade_grass(f: _GroundFields, court: Court, style: str, g: _GroundGrid,
+                 rng: np.random.Generator) -> None:
+    """Grass: mowing stripes across the length (now and then a cross pattern too), uneven
+    growth, worn patches (goal mouths and midfield; on a grass court behind the baselines)."""
+    hl, hw = court.half_length, court.half_width
+    stripe = court.length / (18 if style == "grass" else 10)
+    band = np.floor((g.xs + hl) / stripe) % 2
+    sign = 1.0 if rng.random() < 0.5 else -1.0
+    f.sharp = f.sharp + sign * 0.06 * (band * 2 - 1)
+    if style == "grass" and rng.random() < 0.35:  # a cross pattern
+        f.smooth += 0.03 * ((np.floor((g.yl + hw) / (court.width / 10)) % 2) * 2 - 1)
+    f.smooth += 0.045 * g.noise(rng, 6.0) + 0.03 * g.noise(rng, 1.5)
+    patches = g.noise(rng, 3.0)
+    for cx, cy, rx, ry in ((hl - 4.0, 0.0, 6.0, 5.0), (-hl + 4.0, 0.0, 6.0, 5.0),
+                           (0.0, 0.0, 5.0, 7.0), (hl - 11.0, 0.0, 3.0, 3.0),
+                           (-hl + 11.0, 0.0, 3.0, 3.0)):
+        if style == "grass_court":
+            cx, rx, ry = math.copysign(hl + 0.5, cx) if cx else 0.0, 2.0, hw * 0.6
+        d = ((g.xl - cx) / rx) ** 2 + ((g.yl - cy) / ry) ** 2
+        f.wear += np.exp(-d) * float(rng.uniform(0.3, 0.7))
+    f.wear = np.clip(f.wear * (0.6 + 0.5 * patches), 0, 0.8)
+
+
+def _shade_hard(f: _GroundFields, court: Court, style: str, g: _GroundGrid,
+                rng: np.random.Generator) -> None:
+    """Hard court: faint unevenness, scuffed areas behind the baselines."""
+    hl, hw = court.half_length, court.half_width
+    f.smooth += 0.03 * g.noise(rng, 4.0) + 0.02 * g.noise(rng, 0.8)
+    for sx in (-1, 1):
+        d = ((g.xl - sx * hl) / 2.5) ** 2 + (g.yl / (hw * 0.7)) ** 2
+        f.smooth -= 0.05 * np.exp(-d) * (0.5 + 0.5 * g.noise(rng, 0.5))
+
+
+def _shade_clay(f: _GroundFields, court: Court, style: str, g: _GroundGrid,
+                rng: np.random.Generator) -> None:
+    """Clay: uneven colour, darker trodden areas behind the baselines (the brush streaks are
+    made strip by strip)."""
+    hl, hw = court.half_length, court.half_width
+    f.smooth += 0.05 * g.noise(rng, 3.0)
+    for sx in (-1, 1):
+        d = ((g.xl - sx * hl) / 3.0) ** 2 + (g.yl / (hw * 0.8)) ** 2
+        f.smooth -= 0.08 * np.exp(-d) * (0.6 + 0.4 * g.noise(rng, 0.6))
+
+
+def _shade_wood(f: _GroundFields, court: Court, style: str, g: _GroundGrid,
+                rng: np.random.Generator) -> None:
+    """Wooden floors and mats: the varnish's sheen (reflections of the arena lights, a grid of
+    soft bright spots), faint unevenness (the planks are made strip by strip)."""
+    hl, hw = court.half_length, court.half_width
+    for lx in np.arange(-hl, hl + 0.1, court.length / 4):
+        for ly in (-hw * 0.6, hw * 0.6):
+            f.smooth += 0.07 * np.exp(-(((g.xl - lx) / 3.0) ** 2 + ((g.yl - ly) / 2.0) ** 2))
+    f.smooth += 0.02 * g.noise(rng, 3.0)
+
+
+@dataclass(frozen=True)
+class _SurfaceLook:
+    """How a surface style is shaded: ``grain`` the amplitude of per-texel noise, ``shading``
+    its smooth fields, ``planks`` the strength of a wooden floor's planks (0: none),
+    ``streaks`` brushed (clay)."""
+
+    grain: float
+    shading: Callable[[_GroundFields, Court, str, _GroundGrid, np.random.Generator], None]
+    planks: float = 0.0
+    streaks: bool = False
+
+
+_LOOKS: dict[str, _SurfaceLook] = {
+    "grass": _SurfaceLook(0.10, _shade_grass),
+    "grass_court": _SurfaceLook(0.08, _shade_grass),
+    "hard": _SurfaceLook(0.05, _shade_hard),
+    "clay": _SurfaceLook(0.06, _shade_clay, streaks=True),
+    "wood": _SurfaceLook(0.04, _shade_wood, planks=1.0),
+    "painted_wood": _SurfaceLook(0.03, _shade_wood, planks=0.35),
+    "mat": _SurfaceLook(0.03, _shade_wood, planks=0.2),
+}
+
+
+def _bake_lighting(shade: np.ndarray, court: Court, venue: Venue, g: _GroundGrid,
+                   rng: np.random.Generator) -> None:
+    """Multiply ``shade`` (Hl, Wl) by the baked lighting: the shadow of a stand or a roof
+    across part of an outdoor court, or the arena's lights pooling on the court and falling
+    off beyond it."""
+    hl, hw = court.half_length, court.half_width
     if venue.kind == "stadium" and rng.random() < 0.6:
         ang = rng.uniform(-0.5, 0.5)
         off = rng.uniform(0.1, 0.7) * hw
-        d = (xl * math.sin(ang) + yl * math.cos(ang) - off) / 1.5
+        d = (g.xl * math.sin(ang) + g.yl * math.cos(ang) - off) / 1.5
         shade *= 1.0 - 0.38 * smoothstep(d + 0.5)
     elif venue.kind == "arena":
-        r = np.sqrt((xl / (hl + 4)) ** 2 + (yl / (hw + 4)) ** 2)
+        r = np.sqrt((g.xl / (hl + 4)) ** 2 + (g.yl / (hw + 4)) ** 2)
         shade *= 1.0 - 0.18 * smoothstep(r - 0.8)
-    # lines: coverage mask (anti-aliased); their paint worn in places
-    mask = np.zeros((H, W), np.uint8)
+
+
+@dataclass(frozen=True)
+class _Lines:
+    """The court's lines on the ground texture: ``mask`` (H, W) anti-aliased coverage (0-255),
+    ``paint`` (Hl, Wl) their opacity (0-1, worn in places), ``colour`` (3,) BGR."""
+
+    mask: np.ndarray
+    paint: np.ndarray
+    colour: np.ndarray
+
+
+def _court_lines(court: Court, venue: Venue, style: str, g: _GroundGrid,
+                 rng: np.random.Generator) -> _Lines:
+    """The lines' coverage, their paint (worn on grass and clay, dusted on clay) and colour."""
+    mask = np.zeros((g.H, g.W), np.uint8)
     for line in court.lines:
         for poly in paint_outlines(line, max_sector_deg=90.0):
-            fill_polygon(mask, tex(poly), 255)
-    paint = 0.9 + 0.08 * noise_l(0.7)
+            fill_polygon(mask, g.tex(poly), 255)
+    paint = 0.9 + 0.08 * g.noise(rng, 0.7)
     if style in ("grass", "grass_court", "clay"):
-        paint -= 0.25 * np.clip(noise_l(0.25) - 1.0, 0, 1.5)
+        paint -= 0.25 * np.clip(g.noise(rng, 0.25) - 1.0, 0, 1.5)
         if style == "clay":  # clay dust over the lines
-            paint -= 0.25 * np.clip(noise_l(1.0), 0, 1)
+            paint -= 0.25 * np.clip(g.noise(rng, 1.0), 0, 1)
     paint = np.clip(paint, 0.2, 1.0) * (venue.line_alpha / 255.0)
-    line_col = np.array(bgr(court.line_colour), np.float32) * rng.uniform(0.92, 1.0)
-    worn = np.array([90, 140, 150], np.float32)  # dry, yellowed grass (BGR)
-    smooth += 1.0
-    wood = style in ("wood", "painted_wood", "mat")
-    if wood:
-        strength = {"wood": 1.0, "painted_wood": 0.35, "mat": 0.2}[style]
-        pw = 0.0571  # maple strips 57 mm wide, laid along the court's length
-        plank_len = float(rng.uniform(1.2, 2.4))
-        offs = rng.uniform(0, plank_len, int(2 * Y / pw) + 3).astype(np.float32)
-    # full resolution, strip by strip (small buffers are reused; huge ones are slow to get)
-    step = max(16, (1 << 21) // (4 * W))
-    for r0 in range(0, H, step):
-        r1 = min(H, r0 + step)
-        hh = r1 - r0
-        M = np.array([[1.0 / k, 0, 0], [0, 1.0 / k, r0 / k]])
+    colour = np.array(bgr(court.line_colour), np.float32) * rng.uniform(0.92, 1.0)
+    return _Lines(mask, paint, colour)
 
-        def up(a: np.ndarray, M: np.ndarray = M, hh: int = hh) -> np.ndarray:
-            """Low-resolution field -> this strip (grid point i sits on texel k i)."""
-            return cv2.warpAffine(np.ascontiguousarray(a, np.float32), M, (W, hh),
-                                  flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
-                                  borderMode=cv2.BORDER_REPLICATE)
 
-        gain = up(smooth)
-        gain += sharp
-        if style == "clay":  # brushed: streaks along y
-            streak = rng.standard_normal((hh, max(2, W // 40))).astype(np.float32)
-            gain += 0.05 * cv2.resize(streak, (W, hh), interpolation=cv2.INTER_LINEAR)
-        if wood:
-            ys_s = ys[r0:r1]
-            rows = np.floor((ys_s + Y) / pw)
-            pos = (xs + X + offs[rows[:, 0].astype(np.int64)][:, None]) / plank_len
-            seg = np.floor(pos)
-            tone = np.sin(rows * 12.9898 + seg * 78.233) * 43758.547
-            tone -= np.floor(tone)
-            gain += strength * 0.10 * (tone - 0.5)
-            gap = ((ys_s + Y) % pw < 0.5 * s) | ((pos - seg) * plank_len < 0.5 * s)
-            gain -= strength * 0.12 * gap
-            grain = rng.standard_normal((hh, max(2, W // 24))).astype(np.float32)
-            gain += strength * 0.04 * cv2.resize(grain, (W, hh), interpolation=cv2.INTER_LINEAR)
-        gain += grain_amp * 0.5 * rng.standard_normal((hh, W), dtype=np.float32)
-        gain *= up(shade)
+@dataclass(frozen=True)
+class _Planks:
+    """A wooden floor's maple strips, laid along x: ``width`` and ``length`` (m) of a plank,
+    ``offsets`` (rows,) where each strip's joints fall (m), ``strength`` of their look (1: bare
+    wood; less under paint or a mat)."""
+
+    strength: float
+    width: float
+    length: float
+    offsets: np.ndarray
+
+
+def _plank_layout(strength: float, g: _GroundGrid, rng: np.random.Generator) -> _Planks:
+    """Planks 57 mm wide (as maple strips are), of a random length, joints staggered."""
+    width = 0.0571
+    length = float(rng.uniform(1.2, 2.4))
+    offsets = rng.uniform(0, length, int(2 * g.Y / width) + 3).astype(np.float32)
+    return _Planks(strength, width, length, offsets)
+
+
+#: dry, yellowed grass (BGR), the colour worn areas tend to
+_WORN_GRASS = np.array([90, 140, 150], np.float32)
+
+
+def _upsample(a: np.ndarray, g: _GroundGrid, r0: int, hh: int) -> np.ndarray:
+    """Coarse field ``a`` (Hl, Wl) -> (hh, W) full-resolution rows from texel row ``r0`` on
+    (coarse grid point i sits on texel k i)."""
+    M = np.array([[1.0 / g.k, 0, 0], [0, 1.0 / g.k, r0 / g.k]])
+    return cv2.warpAffine(np.ascontiguousarray(a, np.float32), M, (g.W, hh),
+                          flags=cv2.INTER_LINEAR | cv2.WARP_INVERSE_MAP,
+                          borderMode=cv2.BORDER_REPLICATE)
+
+
+def _shade_strips(img: np.ndarray, g: _GroundGrid, f: _GroundFields, lines: _Lines,
+                  look: _SurfaceLook, planks: _Planks | None, rng: np.random.Generator) -> None:
+    """Shade ``img`` (H, W, 3) in place and paint its lines, at full resolution, strip by strip
+    (buffers of about 2 MB: small ones are reused, huge ones are slow to get)."""
+    step = max(16, (1 << 21) // (4 * g.W))
+    for r0 in range(0, g.H, step):
+        r1 = min(g.H, r0 + step)
+        gain = _strip_gain(g, f, look, planks, r0, r1, rng)
         out = img[r0:r1].astype(np.float32)
         out *= gain[..., None]
-        if wear_l.any():
-            wear = up(wear_l)
+        if f.wear.any():
+            wear = _upsample(f.wear, g, r0, r1 - r0)
             wear *= 0.6 + 0.4 * np.clip(gain, 0.0, 1.2) / 1.2
-            out += (worn - out) * wear[..., None]
-        alpha = mask[r0:r1].astype(np.float32)
-        alpha *= up(paint)
-        out += (line_col - out) * alpha[..., None]
+            out += (_WORN_GRASS - out) * wear[..., None]
+        alpha = lines.mask[r0:r1].astype(np.float32)
+        alpha *= _upsample(lines.paint, g, r0, r1 - r0)
+        out += (lines.colour - out) * alpha[..., None]
         np.clip(out, 0, 255, out=out)
         img[r0:r1] = out
-    del mask
-    tex_img = img
-    return GroundPaint(Pyramid.build(tex_img, T0), (-X, X, -Y, Y))
+
+
+def _strip_gain(g: _GroundGrid, f: _GroundFields, look: _SurfaceLook, planks: _Planks | None,
+                r0: int, r1: int, rng: np.random.Generator) -> np.ndarray:
+    """(r1 - r0, W) gain of texel rows r0..r1: the smooth gain and the stripes, clay's brush
+    streaks along y, the planks, per-texel grain; all times the light."""
+    hh = r1 - r0
+    gain = _upsample(f.smooth, g, r0, hh)
+    gain += f.sharp
+    if look.streaks:
+        streak = rng.standard_normal((hh, max(2, g.W // 40))).astype(np.float32)
+        gain += 0.05 * cv2.resize(streak, (g.W, hh), interpolation=cv2.INTER_LINEAR)
+    if planks is not None:
+        _add_planks(gain, planks, g, r0, r1, rng)
+    gain += look.grain * 0.5 * rng.standard_normal((hh, g.W), dtype=np.float32)
+    gain *= _upsample(f.shade, g, r0, hh)
+    return gain
+
+
+def _add_planks(gain: np.ndarray, p: _Planks, g: _GroundGrid, r0: int, r1: int,
+                rng: np.random.Generator) -> None:
+    """Add the planks to ``gain`` (r1 - r0, W) of texel rows r0..r1: a tone per plank, dark
+    gaps between planks, wood grain along them."""
+    hh = r1 - r0
+    ys_s = g.ys[r0:r1]
+    rows = np.floor((ys_s + g.Y) / p.width)
+    pos = (g.xs + g.X + p.offsets[rows[:, 0].astype(np.int64)][:, None]) / p.length
+    seg = np.floor(pos)
+    tone = np.sin(rows * 12.9898 + seg * 78.233) * 43758.547
+    tone -= np.floor(tone)
+    gain += p.strength * 0.10 * (tone - 0.5)
+    gap = ((ys_s + g.Y) % p.width < 0.5 * g.s) | ((pos - seg) * p.length < 0.5 * g.s)
+    gain -= p.strength * 0.12 * gap
+    grain = rng.standard_normal((hh, max(2, g.W // 24))).astype(np.float32)
+    gain += p.strength * 0.04 * cv2.resize(grain, (g.W, hh), interpolation=cv2.INTER_LINEAR)
 
 
 def _floor_graphics(img: np.ndarray, court: Court, style: str, tex: Callable[[Any], np.ndarray],
