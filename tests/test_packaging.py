@@ -16,7 +16,6 @@ import zipfile
 from pathlib import Path
 
 import pytest
-import tomllib
 
 REPO = Path(__file__).resolve().parents[1]
 #: what the copy leaves out: the checkout's own build products and caches
@@ -64,7 +63,8 @@ def test_the_installed_tool_runs_from_the_wheel(wheel_venv: tuple[Path, Path, Pa
     where = run(bin_dir, work, "python", "-c", "import fivepoint_sports; "
                 "print(fivepoint_sports.__file__)")
     assert Path(where.strip()).is_relative_to(bin_dir.parent)  # not this checkout
-    version = tomllib.loads((REPO / "pyproject.toml").read_text())["project"]["version"]
+    version = re.search(r'^version = "(.+)"', (REPO / "pyproject.toml").read_text(),
+                        re.M).group(1)
     assert run(bin_dir, work, "fivepoint", "--version").strip() == f"fivepoint {version}"
     shipped = sorted(p.stem for p in (REPO / "courts").glob("*.yaml"))
     listed = run(bin_dir, work, "python", "-c", "import fivepoint_sports as fp; "

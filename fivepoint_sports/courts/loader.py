@@ -52,9 +52,8 @@ import math
 import re
 from collections.abc import Iterable, Mapping
 from importlib.resources import files
-from importlib.resources.abc import Traversable
 from pathlib import Path
-from typing import Any, NoReturn
+from typing import TYPE_CHECKING, Any, NoReturn
 
 import numpy as np
 import yaml
@@ -62,6 +61,9 @@ import yaml
 from ..errors import CourtFileError
 from .expressions import FUNCTIONS, evaluate, show_value
 from .model import RGB, Court, CourtLine, Point3, ReferenceObject, Surface, did_you_mean
+
+if TYPE_CHECKING:  # importlib.resources.abc is Python 3.11's
+    from importlib.resources.abc import Traversable
 
 
 def _bundled() -> Path | Traversable:

@@ -10,10 +10,13 @@ import itertools
 import math
 from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
-from importlib.resources.abc import Traversable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
+
+if TYPE_CHECKING:  # importlib.resources.abc is Python 3.11's
+    from importlib.resources.abc import Traversable
 
 RGB = tuple[int, int, int]
 Point3 = tuple[float, float, float]
