@@ -18,30 +18,14 @@ class ParallelError(RuntimeError):
     """A parallel run cannot start or go on (no dask, no scheduler, a worker process died)."""
 
 
-class ChunkError(RuntimeError):
-    """A chunk's task raised: the original error as text (every exception type does not
-    survive pickling back to the parent)."""
-
-
-def _run_chunk_guarded(*args: Any, **kwargs: Any) -> list[FrameRecord]:
-    """:func:`run_chunk`, with its errors as :class:`ChunkError`."""
-    try:
-        return run_chunk(*args, **kwargs)
-    except Exception as exc:
-        raise ChunkError(error_message(exc)) from None
-
-
 class ChunkOutcome(NamedTuple):
-    """A finished chunk: its position in the plan, its records, or the error that stopped it."""
+    """A finished chunk: its position in the plan, its records and, where its calibration raised,
+    the error (the records are those of the frames before it)."""
 
     position: int
     chunk: Chunk
     records: list[FrameRecord]
     error: str | None = None
-
-
-def _message(exc: BaseException) -> str:
-    return str(exc) if isinstance(exc, ChunkError) else error_message(exc)
 
 
 def _init_worker() -> None:  # pragma: no cover - runs in the worker processes
@@ -73,7 +57,7 @@ class ParallelRunner:
         self.connect_timeout_s = connect_timeout_s
         self._pool: Any = None
         self._client: Any = None
-        self._futures: list[Any] = []
+        self._futures: set[Any] = set()  # submitted, not yet yielded
 
     def start(self) -> ParallelRunner:
         if self._pool is not None or self._client is not None:
@@ -107,8 +91,9 @@ class ParallelRunner:
 
     def run(self, chunks: list[Chunk], court: Court | str, options: RunOptions | None = None,
             ) -> Iterator[ChunkOutcome]:
-        """Submit every chunk, yield each as it completes. A chunk whose task raised comes
-        with ``error`` (its frames stay undone: a resumed run does them)."""
+        """Submit every chunk, yield each as it completes. A chunk whose calibration raised
+        comes with ``error`` and the records of its frames before it (the others stay undone: a
+        resumed run does them)."""
         self.start()
         options = options or RunOptions()
         if self._client is not None:
@@ -119,19 +104,20 @@ class ParallelRunner:
 
         position = {}
         for i, chunk in enumerate(chunks):
-            fut = self._pool.submit(_run_chunk_guarded, chunk, court, options)
+            fut = self._pool.submit(run_chunk, chunk, court, options)
             position[fut] = i
-            self._futures.append(fut)
+            self._futures.add(fut)
         for fut in as_completed(position):
-            i = position[fut]
+            i = position.pop(fut)
+            self._futures.discard(fut)  # its records are the caller's now
             try:
-                records = fut.result()
+                records, error = fut.result()
             except BrokenProcessPool as exc:
                 raise ParallelError(f"a worker process died ({exc})") from None
-            except Exception as exc:
-                yield ChunkOutcome(i, chunks[i], [], _message(exc))
+            except Exception as exc:  # the task could not run or return (a pickling error)
+                yield ChunkOutcome(i, chunks[i], [], error_message(exc))
                 continue
-            yield ChunkOutcome(i, chunks[i], records)
+            yield ChunkOutcome(i, chunks[i], records, error)
 
     def _run_dask(self, chunks: list[Chunk], court: Court | str,
                   options: RunOptions) -> Iterator[ChunkOutcome]:
@@ -141,19 +127,21 @@ class ParallelRunner:
         court_data = client.scatter(court, broadcast=True, hash=False)
         position, futures = {}, []
         for i, chunk in enumerate(chunks):
-            fut = client.submit(_run_chunk_guarded, chunk, court_data, options, pure=False)
+            fut = client.submit(run_chunk, chunk, court_data, options, pure=False)
             position[fut.key] = i
             futures.append(fut)
-        self._futures.extend(futures)
+        self._futures.update(futures)
         for fut in distributed.as_completed(futures):
             i = position[fut.key]
+            self._futures.discard(fut)
             try:
-                records = fut.result()
-            except Exception as exc:  # the task's own error, KilledWorker, ...
-                yield ChunkOutcome(i, chunks[i], [], _message(exc))
+                records, error = fut.result()
+            except Exception as exc:  # KilledWorker, a lost connection, ...
+                yield ChunkOutcome(i, chunks[i], [], error_message(exc))
                 continue
-            yield ChunkOutcome(i, chunks[i], records)
-            fut.release()
+            finally:
+                fut.release()
+            yield ChunkOutcome(i, chunks[i], records, error)
 
     def close(self, abort: bool = False) -> None:
         """Shut down; with ``abort``, first cancel the chunks not done and stop the workers."""
@@ -170,8 +158,8 @@ class ParallelRunner:
             client, self._client = self._client, None
             try:
                 if abort and self._futures:
-                    client.cancel(self._futures)
+                    client.cancel(list(self._futures))
             finally:
                 client.close()
-        self._futures = []
+        self._futures = set()
 

@@ -5,7 +5,7 @@ frames, and the one run loop (:func:`run_batch`) that feeds every output, here o
 from __future__ import annotations
 
 from collections.abc import Iterator, Sequence
-from contextlib import suppress
+from contextlib import closing
 from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import TYPE_CHECKING, Protocol
@@ -26,10 +26,10 @@ if TYPE_CHECKING:  # it runs the chunks given here
     from .parallel import ParallelRunner
 
 
-def iter_chunk(chunk: Chunk, court: Court, *, model: ModelLines | None = None,
-               principal_point: np.ndarray | None = None, track: bool = True,
-               fix_position: bool = True, keep_debug: bool = False,
-               ) -> Iterator[tuple[Frame, FrameResult | None]]:
+def chunk_results(chunk: Chunk, court: Court, *, model: ModelLines | None = None,
+                  principal_point: np.ndarray | None = None, track: bool = True,
+                  fix_position: bool = True, keep_debug: bool = False,
+                  ) -> Iterator[tuple[Frame, FrameResult | None]]:
     """The frames of a chunk not in ``chunk.skip``, each with its calibration (None for an input
     that could not be read: ``frame.error`` says why). Tracking (``track``) starts cold at the
     chunk's first frame."""
@@ -80,56 +80,66 @@ def calibrate_inputs(inputs: str | Path | Sequence[str | Path], court: Court | s
         court = load_court(court)
     model = model_lines(court)
     for chunk in plan_chunks(inputs, chunk_frames, done):
-        yield from iter_chunk(chunk, court, model=model, principal_point=principal_point,
-                              track=track, fix_position=fix_position, keep_debug=keep_debug)
+        yield from chunk_results(chunk, court, model=model, principal_point=principal_point,
+                                 track=track, fix_position=fix_position, keep_debug=keep_debug)
 
 
 @dataclass(frozen=True)
 class RunOptions:
     """How a run calibrates: ``principal_point`` (px, default each frame's centre), ``track``
     within each clip or folder of frames, ``fix_position`` once a shot's frames agree on it,
-    and ``debug``: every frame cold, its debug sheet in its record."""
+    and ``debug_sheets``: every frame calibrated cold (no tracking), its debug sheet in its
+    record."""
 
     principal_point: np.ndarray | None = None
     track: bool = True
     fix_position: bool = True
-    debug: bool = False
+    debug_sheets: bool = False
 
 
 def chunk_records(chunk: Chunk, court: Court, options: RunOptions = RunOptions(), *,
                   model: ModelLines | None = None,
                   ) -> Iterator[tuple[FrameRecord, np.ndarray | None]]:
-    """The records of a chunk's frames in order, each with its frame's image (None for an
-    input that gave none)."""
-    for frame, result in iter_chunk(chunk, court, model=model,
-                                    principal_point=options.principal_point,
-                                    track=options.track and not options.debug,
-                                    fix_position=options.fix_position, keep_debug=options.debug):
+    """The records of a chunk's frames in order (:func:`chunk_results` as records), each with
+    its frame's image (None for an input that gave none)."""
+    for frame, result in chunk_results(chunk, court, model=model,
+                                       principal_point=options.principal_point,
+                                       track=options.track and not options.debug_sheets,
+                                       fix_position=options.fix_position,
+                                       keep_debug=options.debug_sheets):
         record = FrameRecord.of(frame, result)
-        if options.debug and result is not None:
+        if options.debug_sheets and result is not None:
             record.debug_sheet = debug_sheet_jpeg(frame.image, result, court)
         yield record, frame.image
 
 
 def run_chunk(chunk: Chunk, court: Court | str, options: RunOptions = RunOptions(),
-              ) -> list[FrameRecord]:
-    """Calibrate one chunk (in a worker process): its frames' records, in order. ``court`` is a
-    Court (it pickles) or a court name / YAML path."""
-    if isinstance(court, str):
-        court = load_court(court)
-    return [record for record, _ in chunk_records(chunk, court, options)]
+              ) -> tuple[list[FrameRecord], str | None]:
+    """Calibrate one chunk (a worker's task): the records of its frames in order and, where its
+    calibration raised, the error (the records are then those of the frames before it).
+    ``court`` is a Court (it pickles) or a court name / YAML path."""
+    records: list[FrameRecord] = []
+    try:
+        if not isinstance(court, Court):
+            court = load_court(court)
+        with closing(chunk_records(chunk, court, options)) as chunk_iter:
+            records.extend(record for record, _ in chunk_iter)
+    except Exception as exc:
+        return records, error_message(exc)
+    return records, None
 
 
 class FrameSink(Protocol):
     """An output of a run (the CSV, the recording, the debug sheets, a progress display): it
-    gets every record in plan order, with the frame's image when the run has it."""
+    gets every record in plan order, with the frame's image when the run has it. A record with
+    ``error`` set (an input that gave no frame) comes too: each sink decides what it writes of
+    it."""
 
     def write(self, record: FrameRecord, image: np.ndarray | None = None) -> None: ...
 
 
-class ChunkFailed(Protocol):
-    """What to do when a chunk's calibration raised (its frames stay undone: a resumed run
-    does them): ``(chunk, message)``."""
+class OnChunkFailure(Protocol):
+    """Called with ``(chunk, message)`` when a chunk's calibration raised."""
 
     def __call__(self, chunk: Chunk, message: str) -> None: ...
 
@@ -141,56 +151,93 @@ def error_message(exc: BaseException) -> str:
 
 def run_batch(chunks: list[Chunk], court: Court, sinks: Sequence[FrameSink], *,
               options: RunOptions = RunOptions(), runner: ParallelRunner | None = None,
-              on_failure: ChunkFailed | None = None) -> int:
+              on_failure: OnChunkFailure | None = None) -> int:
     """Calibrate the chunks and write every frame's record to every sink, in plan order;
-    returns how many chunks failed (each reported to ``on_failure`` as it fails, the others go
-    on).
+    returns how many chunks failed.
 
     Without ``runner`` the chunks are calibrated here, one after the other, and the sinks get
     each frame's image too; with one (:class:`~fivepoint_sports.batch.parallel.ParallelRunner`,
-    local processes or a Dask cluster) they finish in any order and their records are held
-    until those before them are written. Should the run stop (an interrupt, a worker lost, a
-    sink that cannot write), the records held are written before the error goes on: nothing
-    calibrated is lost.
+    local processes or a Dask cluster) the chunks finish in any order and their records are
+    held until those before them are written (without images).
+
+    A chunk whose calibration raises is reported to ``on_failure`` as it fails (in a parallel
+    run before the records of the chunks ahead of it are written) and the run goes on; the
+    records of its frames before the error are written, here as in a worker. A sink that
+    raises stops the run: it gets nothing more, the others get the records it failed on and
+    those held for unfinished chunks, and then the error goes on. An interrupt or a worker
+    lost writes what is held too: nothing calibrated is lost. The caller opens and closes the
+    sinks.
     """
-    def write(record: FrameRecord, image: np.ndarray | None) -> None:
-        for sink in sinks:
-            sink.write(record, image)
-
-    def failed(chunk: Chunk, message: str) -> None:
-        if on_failure is not None:
-            on_failure(chunk, message)
-
+    writer = _Writer(sinks)
     failures = 0
     if runner is None:
         model = model_lines(court)
         for chunk in chunks:
-            records = chunk_records(chunk, court, options, model=model)
-            while True:
-                try:
-                    record, image = next(records)
-                except StopIteration:
-                    break
-                except Exception as exc:  # the chunk's calibration, not a sink: go on
-                    failures += 1
-                    failed(chunk, error_message(exc))
-                    break
-                write(record, image)
+            error = None
+            with closing(chunk_records(chunk, court, options, model=model)) as chunk_iter:
+                while True:
+                    try:
+                        record, image = next(chunk_iter)
+                    except StopIteration:
+                        break
+                    except Exception as exc:  # the chunk's calibration, not a sink: go on
+                        error = error_message(exc)
+                        break
+                    writer.write(record, image)
+            if error is not None:
+                failures += 1
+                if on_failure is not None:
+                    on_failure(chunk, error)
         return failures
     in_order = InOrder()
     try:
         for outcome in runner.run(chunks, court, options):
             if outcome.error is not None:
                 failures += 1
-                failed(outcome.chunk, outcome.error)
-            for record in in_order.add(outcome.position, outcome.records):
-                write(record, None)
+                if on_failure is not None:
+                    on_failure(outcome.chunk, outcome.error)
+            writer.write_all(in_order.add(outcome.position, outcome.records))
     except BaseException:
-        with suppress(Exception):  # the error that stopped the run is the one to report
-            for record in in_order.rest():
-                write(record, None)
+        writer.write_all(in_order.rest(), after_error=True)
         raise
     return failures
+
+
+class _Writer:
+    """Writes records to the sinks: each record to each sink once; a sink that raises gets
+    nothing more (its error goes on once the others have the record)."""
+
+    def __init__(self, sinks: Sequence[FrameSink]) -> None:
+        self.sinks = list(sinks)
+        self.failed: set[int] = set()
+        self.unwritten: list[FrameRecord] = []
+
+    def write(self, record: FrameRecord, image: np.ndarray | None) -> None:
+        error: Exception | None = None
+        for k, sink in enumerate(self.sinks):
+            if k in self.failed:
+                continue
+            try:
+                sink.write(record, image)
+            except Exception as exc:
+                self.failed.add(k)
+                error = error or exc
+        if error is not None:
+            raise error
+
+    def write_all(self, records: list[FrameRecord], after_error: bool = False) -> None:
+        """Write ``records`` in order; a sink's error stops it there, the rest kept in
+        :attr:`unwritten` for :meth:`write_all` ``after_error`` (the way out of a stopped run,
+        which writes what it can and raises nothing)."""
+        pending = self.unwritten + records
+        self.unwritten = []
+        for i, record in enumerate(pending):
+            try:
+                self.write(record, None)
+            except Exception:
+                if not after_error:
+                    self.unwritten = pending[i + 1:]
+                    raise
 
 
 class InOrder:

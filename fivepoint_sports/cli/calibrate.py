@@ -112,7 +112,7 @@ def calibrate(
         chunk_frames = DEFAULT_CHUNK_FRAMES
     chunks = plan_chunks(inputs, chunk_frames, done)
     runner = _runner(workers, scheduler, len(chunks)) if parallel else None
-    options = RunOptions(pp, track, fixed_position, debug=debug_dir is not None)
+    options = RunOptions(pp, track, fixed_position, debug_sheets=debug_dir is not None)
     progress = _Progress(chunks, quiet)
     try:
         with ExitStack() as stack:

@@ -171,8 +171,8 @@ def test_tasks_and_records_pickle(clips: list[Path]) -> None:
     chunk = plan_chunks([str(clips[0])], 10)[1]
     assert (chunk.start, chunk.stop, chunk.expected) == (10, 20, 10)
     assert pickle.loads(pickle.dumps(chunk)) == chunk
-    records = run_chunk(Chunk(chunk.sources, chunk.files, True, 10, 12), "tennis")
-    assert [r.frame for r in records] == [10, 11]
+    records, error = run_chunk(Chunk(chunk.sources, chunk.files, True, 10, 12), "tennis")
+    assert [r.frame for r in records] == [10, 11] and error is None
     again = pickle.loads(pickle.dumps(records))
     assert isinstance(again[0], FrameRecord) and again[0].camera is not None
     assert again[0].camera.to_dict() == records[0].camera.to_dict()  # bit for bit
@@ -249,7 +249,7 @@ def test_the_command_reports_a_failed_chunk_and_exits_1(clips: list[Path], tmp_p
         def run(self, chunks, court, options=None):  # type: ignore[override]
             yield parallel.ChunkOutcome(0, chunks[0], [], "ValueError: boom")
             for i, chunk in enumerate(chunks[1:], start=1):
-                yield parallel.ChunkOutcome(i, chunk, run_chunk(chunk, court, options))
+                yield parallel.ChunkOutcome(i, chunk, *run_chunk(chunk, court, options))
 
     monkeypatch.setattr(parallel, "ParallelRunner", InProcess)
     out = tmp_path / "c.csv"
@@ -302,6 +302,30 @@ def test_the_run_loop_writes_in_plan_order_and_keeps_what_it_holds_when_stopped(
     assert [s for s, _, _ in sink.got] == ["clip0.mp4"] * 2 + ["clip2.mp4"] * 2
 
 
+class Failing(Sink):
+    """A sink whose disk fills up at its ``n``-th record."""
+
+    def __init__(self, n: int) -> None:
+        super().__init__()
+        self.n = n
+
+    def write(self, record: FrameRecord, image: np.ndarray | None = None) -> None:
+        if len(self.got) + 1 == self.n:
+            raise OSError("disk full")
+        super().write(record, image)
+
+
+def test_a_sink_that_fails_stops_the_run_and_the_others_get_every_record() -> None:
+    court = load_court("tennis")
+    sink, failing = Sink(), Failing(2)  # fails on chunk 0's second record
+    with pytest.raises(OSError, match="disk full"):
+        run_batch(CHUNKS, court, [failing, sink], runner=Scripted([1, 0, 2]))  # type: ignore
+    # the run stopped after chunks 1 and 0 came in: the healthy sink has both (chunk 1's held
+    # for 0, then written on the way out), each record once, in plan order
+    assert [s for s, _, _ in sink.got] == ["clip0.mp4"] * 2 + ["clip1.mp4"] * 2
+    assert failing.got == [("clip0.mp4", 0, False)]
+
+
 def test_a_serial_chunk_that_raises_is_reported_and_the_others_go_on(
         clips: list[Path], monkeypatch: pytest.MonkeyPatch) -> None:
     import fivepoint_sports.batch.run as run
@@ -322,6 +346,10 @@ def test_a_serial_chunk_that_raises_is_reported_and_the_others_go_on(
                   on_failure=lambda chunk, message: failures.append((chunk, message)))
     assert n == 1 and failures == [(chunks[0], "RuntimeError: boom")]
     assert sink.got == [(str(clips[0]), 0, True)] + [(str(clips[1]), i, True) for i in range(3)]
+    # a worker's task keeps the same: the frames before the error, and the error
+    failing.calls = 0
+    records, error = run_chunk(chunks[0], "tennis", RunOptions(track=False))
+    assert [r.frame for r in records] == [0] and error == "RuntimeError: boom"
 
 
 def test_a_parallel_debug_run_writes_the_sheets_a_serial_one_does(clips: list[Path],
