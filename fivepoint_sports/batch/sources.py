@@ -11,8 +11,6 @@ import cv2
 import numpy as np
 
 IMAGE_SUFFIXES = {".jpg", ".jpeg", ".png", ".bmp", ".tif", ".tiff", ".webp"}
-#: the ``status`` of an input that gave no frame (``--resume`` tries it again)
-INPUT_ERRORS = ("missing", "unreadable", "no_images")
 VIDEO_SUFFIXES = {".mp4", ".mov", ".avi", ".mkv", ".m4v", ".mpg", ".mpeg", ".webm", ".ts"}
 
 

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import re
 import time
 from contextlib import ExitStack
 from pathlib import Path
@@ -11,7 +10,7 @@ from typing import Annotated, Any
 import typer
 from rich.markup import escape
 
-from ..batch.sources import INPUT_ERRORS, expand_inputs
+from ..batch.sources import expand_inputs
 from ..courts.loader import load_court
 from ..courts.model import Court
 from ..errors import CourtFileError
@@ -23,15 +22,6 @@ from .common import (
     fail,
     pixel_pair,
 )
-
-
-def _is_done(row: dict[str, str | None]) -> bool:
-    """Whether ``--resume`` may skip the frame of a camera CSV row: a whole row (one cut short
-    by a killed run has no last field) of a frame that was read. A row of an input that was
-    missing or unreadable is tried again, and the new row follows it."""
-    return (re.fullmatch(r"[0-9]+", row.get("frame") or "") is not None
-            and list(row.values())[-1] is not None and row.get("status") not in INPUT_ERRORS)
-
 
 # the options of ``calibrate`` whose help takes more than a line
 Inputs = Annotated[list[str], typer.Argument(help="Images, folders of images, globs or videos.")]
@@ -141,14 +131,14 @@ def calibrate(
 
 
 def _done_frames(csv_path: Path) -> frozenset[tuple[str, int]]:
-    """The (source, frame) of ``csv_path``'s rows that ``--resume`` skips."""
-    from ..outputs.camera_csv import read_camera_csv
+    """The (source, frame) of ``csv_path``'s rows that ``--resume`` skips (none when the file
+    does not exist)."""
+    from ..outputs.camera_csv import done_frames
 
     if not csv_path.exists():
         return frozenset()
     try:
-        return frozenset((r["source"], int(r["frame"])) for r in read_camera_csv(csv_path)
-                         if _is_done(r))
+        return done_frames(csv_path)
     except ValueError as exc:  # names the file
         raise fail(f"--resume: {exc}") from None
     except OSError as exc:

@@ -1,12 +1,14 @@
 """The per-frame camera CSV of CONVENTIONS.md, which this module owns column by column: the fixed
 columns (:data:`CSV_COLUMNS`), those a calibration run writes after them (:data:`RUN_COLUMNS`),
-the writer (flushed per row), the run's sink (:class:`CsvSink`) and the reader."""
+the writer (flushed per row), the run's sink (:class:`CsvSink`), the reader and what a resumed
+run skips (:func:`done_frames`)."""
 
 from __future__ import annotations
 
 import csv
 import math
 import os
+import re
 import time
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -28,6 +30,9 @@ CSV_COLUMNS = (
     "h11", "h12", "h13", "h21", "h22", "h23", "h31", "h32", "h33",
 )
 
+#: the ``status`` of an input that gave no frame (``batch.sources.read_frames`` says which; a
+#: resumed run tries it again)
+INPUT_ERRORS = ("missing", "unreadable", "no_images")
 #: the columns of the standard deviations (``FrameRecord.std``): focal (px), centre (m), pan,
 #: tilt and roll (deg)
 STD_COLUMNS = tuple(f"std_{name}" for name in STD_NAMES)
@@ -227,3 +232,17 @@ class CsvSink:
 
     def write(self, record: FrameRecord, image: np.ndarray | None = None) -> None:
         self._writer.write(**record_fields(record))
+
+
+def is_done(row: Mapping[str, str | None]) -> bool:
+    """Whether a resumed run may skip the frame of a camera CSV row: a whole row (one cut short
+    by a killed run has no last field) of a frame that was read. A row of an input that was
+    missing or unreadable is tried again, and the new row follows it."""
+    return (re.fullmatch(r"[0-9]+", row.get("frame") or "") is not None
+            and list(row.values())[-1] is not None and row.get("status") not in INPUT_ERRORS)
+
+
+def done_frames(path: str | Path) -> frozenset[tuple[str, int]]:
+    """The (source, frame) pairs of a camera CSV that a resumed run skips (:func:`is_done`);
+    a ValueError naming the file if it is not a camera CSV."""
+    return frozenset((r["source"], int(r["frame"])) for r in read_camera_csv(path) if is_done(r))

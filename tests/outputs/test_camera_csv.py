@@ -11,8 +11,10 @@ import pytest
 from fivepoint_sports.lab.paper_simulation import paper_camera
 from fivepoint_sports.outputs.camera_csv import (
     CSV_COLUMNS,
+    RUN_COLUMNS,
     CameraCsvWriter,
     camera_from_row,
+    done_frames,
     read_camera_csv,
 )
 
@@ -121,3 +123,18 @@ def test_reading_names_the_file_for_what_is_no_csv_and_takes_a_bom(tmp_path: Pat
     huge.write_text(",".join(CSV_COLUMNS) + "\n" + "x" * 200_000 + "\n")
     with pytest.raises(ValueError, match="huge.csv: field larger than field limit"):
         read_camera_csv(huge)
+
+
+def test_a_resumed_run_skips_exactly_the_whole_rows_of_frames_read(tmp_path: Path) -> None:
+    path = tmp_path / "cams.csv"
+    with CameraCsvWriter(path, extra_columns=RUN_COLUMNS) as out:
+        out.write(source="a.mp4", frame=0, camera=CAM, method="homography", time_ms=5.0)
+        out.write(source="a.mp4", frame=1, status="no_fit", time_ms=5.0)  # read, not fitted
+        out.write(source="gone.mp4", frame=0, status="missing")  # tried again
+        out.write(source="b.jpg", frame=0, status="unreadable")  # tried again
+    with open(path, "a") as fh:
+        fh.write("a.mp4,2,0.08,ok,2000.0")  # a killed run's half row
+    assert done_frames(path) == {("a.mp4", 0), ("a.mp4", 1)}
+    (tmp_path / "other.csv").write_text("x,y\n1,2\n")
+    with pytest.raises(ValueError, match="other.csv: not a camera CSV"):
+        done_frames(tmp_path / "other.csv")
