@@ -3,11 +3,11 @@
 What it measures (one table; every figure printed beside its target)
 --------------------------------------------------------------------
 * **WorldCup 2014** (``../shared/data/wc14``, 70 frames, 1280 x 720; Homayounfar et al. 2017):
-  completeness (status ``ok`` / all frames); IoU_part and IoU_whole (``fivepoint_sports.
-  evaluation``, on the dataset's 115 x 74 yd template), mean and median, over the calibrated
-  frames and with failures counted as 0 (the literature's figures count every frame: the
-  targets are checked on those); focal error (median and mean relative) against the derived
-  cameras with ``fit_rms_px < 3``; the same split by frames with and without a goal in view.
+  completeness (status ``ok`` / all frames); IoU_part and IoU_whole
+  (``fivepoint_sports.lab.evaluation``, on the dataset's 115 x 74 yd template), mean and median,
+  over the calibrated frames and with failures counted as 0 (the literature's figures count every
+  frame: the targets are checked on those); focal error (median and mean relative) against the
+  derived cameras with ``fit_rms_px < 3``; the same split by frames with and without a goal in view.
   A goal is *in view* when its two post feet (through the GT homography) and its two post tops
   (2.44 m, through the derived camera) all project inside the image; goal lines at the
   template's +-57.5 yd, posts at +-3.66 m. A row checks the derived cameras in 3-D: how far

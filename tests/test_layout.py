@@ -1,10 +1,11 @@
 """The package's layout keeps its rules: every module says what it owns, no import loops between
 modules, no module reaching into another's private names, no function over about 80 lines
-without a reason said in its docstring."""
+without a reason said in its docstring ("... long because ...")."""
 
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 PACKAGE = Path(__file__).resolve().parents[1] / "fivepoint_sports"
@@ -89,7 +90,31 @@ def test_no_long_function_without_its_reason() -> None:
         for node in ast.walk(tree):
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
                 lines = node.end_lineno - node.lineno + 1
-                doc = (ast.get_docstring(node) or "").lower()
-                if lines > MAX_LINES and "long" not in doc:
+                doc = ast.get_docstring(node) or ""
+                if lines > MAX_LINES and not re.search(r"\blong because\b", doc, re.I):
                     long.append(f"{module}.{node.name}: {lines} lines")
     assert not long
+
+
+#: the rooms from the bottom up: a module imports only from its own layer or those below
+#: (inside functions too; type-checking imports aside)
+LAYERS = (("camera", "geometry", "errors"), ("courts",), ("solve",), ("detect",), ("register",),
+          ("frames",), ("outputs",), ("batch",), ("synth", "lab"), ("cli",))
+
+
+def layer(module: str) -> int:
+    room = module.split(".")[1] if module.count(".") else ""
+    return next((i for i, rooms in enumerate(LAYERS) if room in rooms), len(LAYERS))
+
+
+def test_rooms_import_only_from_below() -> None:
+    upward = []
+    for module, tree in TREES.items():
+        guarded = {id(n) for node in ast.walk(tree) if isinstance(node, ast.If)
+                   and "TYPE_CHECKING" in ast.unparse(node.test) for n in ast.walk(node)}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and id(node) not in guarded:
+                target = absolute(module, node)
+                if target.startswith("fivepoint_sports.") and layer(target) > layer(module):
+                    upward.append(f"{module} imports {target}")
+    assert not upward

@@ -1,5 +1,6 @@
-"""The wheel works as the editable install does: built from a copy of the checkout and installed
-in a fresh venv outside it, the tool knows every court and runs the README's main job.
+"""The wheel works as the editable install does: built from the sdist of a copy of the checkout
+and installed in a fresh venv outside it, the tool knows every court and runs the README's main
+job.
 
 The venv sees this environment's packages (numpy, OpenCV, rerun, ...: ``--no-deps``), not this
 checkout: the wheel's own ``fivepoint_sports`` comes first on its path, which the test checks.
@@ -23,15 +24,30 @@ NOT_SOURCES = (".git", "build", "dist", "*.egg-info", "__pycache__", ".hypothesi
                ".pytest_cache", ".ruff_cache", "*.rrd", "out")
 
 
+def _build(*args: str) -> None:
+    """``python -m build`` (or pip) with its isolated build environment from the package
+    index; a skip where the index cannot be reached."""
+    done = subprocess.run([sys.executable, "-m", *args], capture_output=True, text=True)
+    if done.returncode:
+        if any(word in done.stderr for word in ("NewConnectionError", "No matching distribution",
+                                                 "Could not find a version")):
+            pytest.skip("the package index is not reachable: no isolated build")
+        raise AssertionError(done.stdout + done.stderr)
+
+
 @pytest.fixture(scope="module")
 def wheel_venv(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path, Path]:
-    """(the wheel, the venv's bin folder, a working folder outside the checkout)."""
+    """(the wheel, the venv's bin folder, a working folder outside the checkout). The wheel
+    is built from the sdist, as a release is."""
+    pytest.importorskip("build")  # the dev extra's
     tmp = tmp_path_factory.mktemp("packaging")
     src = tmp / "src"
     shutil.copytree(REPO, src, ignore=shutil.ignore_patterns(*NOT_SOURCES))
-    subprocess.run([sys.executable, "-m", "pip", "wheel", "--no-deps", "--quiet", "--wheel-dir",
-                    str(tmp / "dist"), str(src)], check=True, capture_output=True)
-    (wheel,) = (tmp / "dist").glob("fivepoint_sports-*.whl")
+    dist = tmp / "dist"
+    _build("build", "--sdist", "--outdir", str(dist), str(src))
+    (sdist,) = dist.glob("fivepoint_sports-*.tar.gz")
+    _build("pip", "wheel", "--no-deps", "--quiet", "--wheel-dir", str(dist), str(sdist))
+    (wheel,) = dist.glob("fivepoint_sports-*.whl")
     venv.create(tmp / "venv", system_site_packages=True, with_pip=True)
     bin_dir = tmp / "venv" / ("Scripts" if sys.platform == "win32" else "bin")
     subprocess.run([str(bin_dir / "python"), "-m", "pip", "install", "--no-deps", "--quiet",

@@ -70,10 +70,10 @@ def calibrate_inputs(inputs: str | Path | Sequence[str | Path], court: Court | s
             print(frame.index, result.status, result.camera)
 
     ``inputs`` is one or more image files, folders of images, globs or videos; ``court`` a
-    :class:`Court` or a court name or YAML path. Within a clip or folder of frames the
+    :class:`.Court` or a court name or YAML path. Within a clip or folder of frames the
     frames are tracked (``track``; ``fix_position``: once a shot's frames agree on the
     camera's position). Frames listed in ``done`` (source, index) are skipped, exactly those
-    (see :func:`plan_chunks`). With ``chunk_frames``, tracking restarts every that many
+    (see :func:`.plan_chunks`). With ``chunk_frames``, tracking restarts every that many
     frames, as in a parallel run with the same chunks (which then gives the same rows)."""
     inputs = [str(inputs)] if isinstance(inputs, (str, Path)) else [str(i) for i in inputs]
     if not isinstance(court, Court):

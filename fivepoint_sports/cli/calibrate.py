@@ -2,26 +2,28 @@
 
 from __future__ import annotations
 
+import os
 import time
 from contextlib import ExitStack
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 from rich.markup import escape
 
+from ..batch.plan import DEFAULT_CHUNK_FRAMES, Chunk, plan_chunks, total_expected
 from ..batch.sources import expand_inputs
 from ..courts.loader import load_court
 from ..courts.model import Court
 from ..errors import CourtFileError
-from .common import (
-    check_not_an_input,
-    check_output,
-    console,
-    err_console,
-    fail,
-    pixel_pair,
-)
+from ..outputs.camera_csv import CsvSink, done_frames
+from .common import check_not_an_input, check_output, console, err_console, fail, pixel_pair
+
+if TYPE_CHECKING:  # the run loop and what it writes are imported when a run starts
+    import numpy as np
+
+    from ..batch.run import FrameSink
+    from ..frames.result import FrameRecord
 
 # the options of ``calibrate`` whose help takes more than a line
 Inputs = Annotated[list[str], typer.Argument(help="Images, folders of images, globs or videos.")]
@@ -78,7 +80,6 @@ def calibrate(
 ) -> None:
     """Calibrate every frame automatically: one CSV row per frame, written as it is done."""
     from ..batch.parallel import ParallelError
-    from ..batch.plan import DEFAULT_CHUNK_FRAMES, plan_chunks
     from ..batch.run import RunOptions, run_batch
 
     try:
@@ -91,6 +92,10 @@ def calibrate(
     check_output(rrd, "--rrd")
     inputs = expand_inputs(inputs)  # folders listed once (plan_chunks keeps files as they are)
     check_not_an_input([("--csv", csv_path), ("--rrd", rrd)], inputs)
+    if debug_dir is not None and any(Path(i).resolve().parent == debug_dir.resolve()
+                                     for i in inputs):
+        raise fail(f"--debug-dir: {str(debug_dir)!r} holds inputs; its sheets "
+                   "(<name>.jpg) would overwrite them")
     done = _done_frames(csv_path) if resume else frozenset()
     if debug_dir is not None:
         try:
@@ -133,8 +138,6 @@ def calibrate(
 def _done_frames(csv_path: Path) -> frozenset[tuple[str, int]]:
     """The (source, frame) of ``csv_path``'s rows that ``--resume`` skips (none when the file
     does not exist)."""
-    from ..outputs.camera_csv import done_frames
-
     if not csv_path.exists():
         return frozenset()
     try:
@@ -147,8 +150,6 @@ def _done_frames(csv_path: Path) -> frozenset[tuple[str, int]]:
 
 def _runner(workers: int, scheduler: str | None, n_chunks: int) -> Any:
     """The started ParallelRunner of a parallel run (no more local processes than chunks)."""
-    import os
-
     from ..batch.parallel import ParallelError, ParallelRunner
 
     local = min(workers or os.cpu_count() or 1, max(n_chunks, 1))  # no idle processes
@@ -160,11 +161,9 @@ def _runner(workers: int, scheduler: str | None, n_chunks: int) -> Any:
 
 
 def _open_sinks(stack: ExitStack, csv_path: Path, resume: bool, rrd: Path | None, court: Court,
-                spawn: bool, serve: bool, debug_dir: Path | None) -> list[Any]:
+                spawn: bool, serve: bool, debug_dir: Path | None) -> list[FrameSink]:
     """The run's outputs, entered on ``stack``: the CSV first (its errors are the likelier, and
     leave no recording behind), the recording, the debug sheets."""
-    from ..outputs.camera_csv import CsvSink
-
     try:
         csv_sink = stack.enter_context(CsvSink(csv_path, append=resume))
     except (OSError, ValueError) as exc:  # ValueError: changed since --resume read it
@@ -173,7 +172,7 @@ def _open_sinks(stack: ExitStack, csv_path: Path, resume: bool, rrd: Path | None
     if csv_sink.missing:  # an older version's file: its rows go on with its own columns
         err_console.print(f"[yellow]{escape(str(csv_path))} has no column "
                           f"{', '.join(csv_sink.missing)}: the new rows leave them out[/]")
-    sinks: list[Any] = [csv_sink]
+    sinks: list[FrameSink] = [csv_sink]
     if rrd is not None:
         from ..outputs.recording import Recording
 
@@ -192,7 +191,7 @@ class _Progress:
     """The command's own sink: the progress bar, a message per input that gave no frame and
     per failed chunk, and the counts of the summary."""
 
-    def __init__(self, chunks: list[Any], quiet: bool) -> None:
+    def __init__(self, chunks: list[Chunk], quiet: bool) -> None:
         from rich.progress import (
             BarColumn,
             MofNCompleteColumn,
@@ -200,8 +199,6 @@ class _Progress:
             TextColumn,
             TimeRemainingColumn,
         )
-
-        from ..batch.plan import total_expected
 
         self.counts: dict[str, int] = {}
         self.bad_inputs = 0
@@ -223,7 +220,7 @@ class _Progress:
     def __exit__(self, *exc: Any) -> None:
         self._bar.__exit__(*exc)
 
-    def write(self, record: Any, image: Any = None) -> None:
+    def write(self, record: FrameRecord, image: np.ndarray | None = None) -> None:
         if record.error:
             self.bad_inputs += 1
             err_console.print(f"[yellow]{escape(record.source)}: {record.error}[/]")
@@ -234,7 +231,7 @@ class _Progress:
         self._bar.update(self._task, advance=1,
                          fps=self._done / elapsed if elapsed > 0 else 0.0)
 
-    def chunk_failed(self, chunk: Any, message: str) -> None:
+    def chunk_failed(self, chunk: Chunk, message: str) -> None:
         err_console.print(f"[red]{escape(chunk.label)} failed: {escape(message)}[/]")
 
     def summary(self) -> str:

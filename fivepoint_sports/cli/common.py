@@ -14,13 +14,16 @@ console = Console(emoji=False)
 
 err_console = Console(stderr=True, emoji=False)
 
+
 def fail(message: str) -> typer.Exit:
     """Print a user-facing error and return the exit to raise."""
     err_console.print(f"[bold red]error:[/] {escape(message)}", highlight=False)
     return typer.Exit(1)
 
+
 #: what matplotlib writes without extra packages
 PLOT_SUFFIXES = (".png", ".pdf", ".svg", ".jpg", ".jpeg")
+
 
 def check_output(path: Path | None, option: str, suffixes: tuple[str, ...] = ()) -> None:
     """Fail before any work when ``path``, a file to write, is in no folder or (with
@@ -33,6 +36,7 @@ def check_output(path: Path | None, option: str, suffixes: tuple[str, ...] = ())
                     f"{option}: the folder {str(parent)!r} does not exist; create it first")
     if suffixes and path.suffix.lower() not in suffixes:
         raise fail(f"{option}: {str(path)!r} must end in one of {', '.join(suffixes)}")
+
 
 def check_not_an_input(outputs: list[tuple[str, Path | None]], inputs: list[str]) -> None:
     """Fail where an output file is one of the inputs (writing it would destroy it), or two
@@ -48,6 +52,7 @@ def check_not_an_input(outputs: list[tuple[str, Path | None]], inputs: list[str]
         if target in seen:
             raise fail(f"{option} and {seen[target]} are the same file {str(path)!r}")
         seen[target] = option
+
 
 def pixel_pair(text: str, option: str) -> np.ndarray:
     """``"cx,cy"`` as two finite floats, or a ValueError naming the option."""

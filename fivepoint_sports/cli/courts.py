@@ -13,11 +13,7 @@ from ..courts.loader import list_courts, load_court
 from ..courts.model import Court
 from ..errors import CourtFileError
 from ..outputs.court_diagram import draw_birdseye
-from .common import (
-    check_output,
-    console,
-    fail,
-)
+from .common import check_output, console, fail
 
 
 def court_table(court: Court) -> Table:
@@ -39,6 +35,7 @@ def court_table(court: Court) -> Table:
         label = f"{owner[name].kind} ({owner[name].name})" if name in owner else kind
         table.add_row(name, label, f"{x:.3f}", f"{y:.3f}", f"{z:.3f}")
     return table
+
 
 def courts(
     name: Annotated[str | None, typer.Argument(help="Court name or YAML path; omit to list.")]

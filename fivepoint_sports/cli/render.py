@@ -8,10 +8,7 @@ from typing import Annotated
 import typer
 
 from ..errors import CourtFileError
-from .common import (
-    console,
-    fail,
-)
+from .common import console, fail
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -20,6 +17,7 @@ def _size(text: str) -> tuple[int, int]:
     except ValueError:
         raise ValueError(f"--size must look like 1280x720, got {text!r}") from None
     return w, h
+
 
 def render(
     sport: Annotated[str, typer.Argument(help="Court name or YAML path.")],

@@ -9,12 +9,7 @@ import typer
 from rich import box
 from rich.table import Table
 
-from .common import (
-    PLOT_SUFFIXES,
-    check_output,
-    console,
-    fail,
-)
+from .common import PLOT_SUFFIXES, check_output, console, fail
 
 
 def simulate(

@@ -16,10 +16,7 @@ from ..courts.loader import list_courts, load_court
 from ..courts.model import Court
 from ..errors import CourtFileError
 from ..solve.from_points import CalibrationResult, calibrate_points
-from .common import (
-    console,
-    fail,
-)
+from .common import console, fail
 
 
 def _numbers(value: Any, n: int, field: str, source: str) -> np.ndarray:
@@ -33,6 +30,7 @@ def _numbers(value: Any, n: int, field: str, source: str) -> np.ndarray:
         raise ValueError(f"{source}: `{field}` must be {what} numbers, got {value!r}")
     return arr
 
+
 def _court_arg(name_or_path: str, params: Any = None, source: str = "") -> Court:
     """A court by name or YAML path; CourtFileError (a ValueError) says what is wrong."""
     if params is not None and not isinstance(params, dict):
@@ -45,6 +43,7 @@ def _court_arg(name_or_path: str, params: Any = None, source: str = "") -> Court
         # the values are the user's, in their file: say so first
         raise ValueError(f"{source}: `court_parameters` do not fit {name_or_path!r}: "
                          f"{exc}") from None
+
 
 def _named_points(points: dict, court: Court, path: Path) -> tuple[list, list, list[str]]:
     """{keypoint_name: [u, v]} -> image and world points, failing on unknown names with the
@@ -60,6 +59,7 @@ def _named_points(points: dict, court: Court, path: Path) -> tuple[list, list, l
         X.append(np.asarray(court.keypoints[name], dtype=float))
         names.append(str(name))
     return x, X, names
+
 
 def load_points_file(path: Path, court_override: str | None = None,
                      ) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[str] | None]:
@@ -107,6 +107,7 @@ def load_points_file(path: Path, court_override: str | None = None,
         names.append(str(p.get("name", f"#{i}")))
     return np.array(x), np.array(X), pp, names
 
+
 def _result_dict(result: CalibrationResult) -> dict[str, Any]:
     cam = result.camera
     d = cam.to_dict()
@@ -114,6 +115,7 @@ def _result_dict(result: CalibrationResult) -> dict[str, Any]:
              residuals_px=result.residuals_px.tolist(), std=result.std,
              homography=(cam.homography / cam.homography[2, 2]).tolist())
     return d
+
 
 def _print_result(result: CalibrationResult, names: list[str] | None) -> None:
     cam = result.camera
@@ -141,6 +143,7 @@ def _print_result(result: CalibrationResult, names: list[str] | None) -> None:
         for name, r in zip(names, result.residuals_px):
             per_point.add_row(name, f"{r:.3f}")
         console.print(per_point)
+
 
 def solve(
     points_file: Annotated[Path, typer.Argument(help="YAML with image_size/principal_point and "

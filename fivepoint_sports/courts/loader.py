@@ -99,7 +99,7 @@ def list_courts() -> list[str]:
 def load_court(name_or_path: str | Path, **params: float) -> Court:
     """Load a court by name (``courts/<name>.yaml``) or from a YAML file path.
 
-    ``params`` override the file's parameter defaults.  Raises :class:`CourtFileError` for an
+    ``params`` override the file's parameter defaults.  Raises :class:`.CourtFileError` for an
     unknown name, an unreadable or malformed file, or an unknown or out-of-range parameter.
     """
     path = _court_path(name_or_path)
@@ -178,7 +178,7 @@ def _mirror_deg(deg: float, flips: Mapping[str, int]) -> float:
 
 
 class _Builder:
-    """Validates a parsed court file and builds the :class:`Court` (one use per file)."""
+    """Validates a parsed court file and builds the :class:`.Court` (one use per file)."""
 
     def __init__(self, file: str, overrides: Mapping[str, Any]) -> None:
         self.file = file

@@ -8,7 +8,7 @@ from __future__ import annotations
 import difflib
 import itertools
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -19,12 +19,19 @@ if TYPE_CHECKING:  # importlib.resources.abc is Python 3.11's
     from importlib.resources.abc import Traversable
 
 RGB = tuple[int, int, int]
+#: a colour as OpenCV draws it
+BGR = tuple[int, int, int]
 Point3 = tuple[float, float, float]
 
 
 def did_you_mean(name: str, known: Iterable[str]) -> str:
     close = difflib.get_close_matches(name, list(known), n=3)
     return f" (did you mean {', '.join(f'`{c}`' for c in close)}?)" if close else ""
+
+
+def bgr(rgb: Sequence[int]) -> BGR:
+    """A court file's RGB colour in OpenCV's channel order."""
+    return (int(rgb[2]), int(rgb[1]), int(rgb[0]))
 
 
 @dataclass(frozen=True, eq=False)

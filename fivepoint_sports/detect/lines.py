@@ -256,7 +256,7 @@ def painted_lines(lines: list[ImageLine], image: np.ndarray, contrast: float | N
     its two sides (9 px away), at most 1. A shadow's edge that a sharpened broadcast gives a
     bright rim passes the test, but its sides differ by several times the rim's contrast (3.4
     for a stadium roof's shadow across WC14's frame 182; the median court line's sides differ
-    by 0.1 of its contrast). ``smoothed``: the frame's :func:`smooth_luminance` when already
+    by 0.1 of its contrast). ``smoothed``: the frame's :func:`.smooth_luminance` when already
     computed (``LineEvidence.gray``)."""
     if image.ndim == 2 or is_grey(image):
         return list(lines)

@@ -31,5 +31,5 @@ def to_gray(image: np.ndarray) -> np.ndarray:
 
 def smooth_luminance(image: np.ndarray, gray: np.ndarray | None = None) -> np.ndarray:
     """The frame's float32 luminance (``gray``, when already computed) smoothed at sigma 1 px:
-    what :func:`painted_lines` and the matching's two-sided test compare a line with."""
+    what :func:`.painted_lines` and the matching's two-sided test compare a line with."""
     return cv2.GaussianBlur(to_gray(image) if gray is None else gray, (0, 0), 1.0)

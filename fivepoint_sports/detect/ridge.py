@@ -190,7 +190,7 @@ def line_evidence(image: np.ndarray, court: Court | None = None,
                   side_contrast: float | None = None, surface_rank: int = 0,
                   ridge: tuple | None = None) -> LineEvidence:
     """Line pixels of a frame: ridge strength, thinned line pixels within the playing surface
-    (:func:`surface_mask` of ``surface_rank``), their distance transform and normals (at
+    (:func:`.surface_mask` of ``surface_rank``), their distance transform and normals (at
     candidate pixels only). ``side_contrast`` (default :data:`SIDE_CONTRAST`) turns on the
     two-sided test of :func:`darker_on_both_sides`; ``ridge``: the frame's :func:`frame_ridge`
     when already computed (for another surface)."""

@@ -26,7 +26,7 @@ FAMILY_SEPARATION_DEG = 5.0
 def court_families(lines: list[ImageLine], evidence: LineEvidence, image: np.ndarray
                    ) -> tuple[list[ImageLine], list[ImageLine]]:
     """The two families of a frame's court-line candidates: its lines on the playing surface
-    (:func:`lines_on_surface`) that are painted (:func:`painted_lines`), grouped by vanishing
+    (:func:`.lines_on_surface`) that are painted (:func:`.painted_lines`), grouped by vanishing
     direction (:func:`group_by_direction`) at the frame's diagonal."""
     h, w = image.shape[:2]
     painted = painted_lines(lines_on_surface(lines, evidence, image), image,
@@ -124,7 +124,7 @@ def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
     away from it); a line that outweighs the second family is that family alone (a halfway
     line crossed by short strays that meet each other). Returns the two families (largest
     support first); lines in neither are dropped, and so are pieces of circles
-    (:data:`MIN_LINE_RADIUS`, :data:`MIN_SAGITTA_PX`).
+    (:data:`.MIN_LINE_RADIUS`, :data:`.MIN_SAGITTA_PX`).
     With ``image_diagonal``, a family's point lies :data:`VP_MIN_GAP` diagonals or more beyond
     its lines' ends."""
     tol = math.radians(max_angle_deg)

@@ -6,5 +6,5 @@
   another, cold again after a cut;
 - ``line_fit``: what a camera's line matches say (RMS, confirmed keypoints, error bars);
 - ``working_size``: the frame size the detector works at, and the mapping to and from it;
-- ``result``: :class:`FrameResult` and its picklable record, :class:`FrameRecord`.
+- ``result``: :class:`.FrameResult` and its picklable record, :class:`.FrameRecord`.
 """

@@ -114,8 +114,8 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
     keep_debug : bool
         Keep the intermediate evidence in ``result.debug`` (for drawing).
 
-    A frame much smaller or larger than :data:`WORKING_SIZE` is calibrated resized to it
-    (:func:`working_scale`); the result (camera, points, RMS) is in the frame's own pixels.
+    A frame much smaller or larger than :data:`.WORKING_SIZE` is calibrated resized to it
+    (:func:`.working_scale`); the result (camera, points, RMS) is in the frame's own pixels.
     Never raises for an image it cannot calibrate: ``status`` says why.
     """
     image = _check_image(image)
@@ -173,7 +173,7 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
                        model: ModelLines, find_reference: bool, keep_debug: bool, look: int = 0,
                        lines: list[ImageLine] | None = None) -> FrameResult:
     """:func:`calibrate_image` on the line evidence of one playing-surface colour, with the
-    lines :func:`detect_lines` finds with ``look`` (``lines``, when already found)."""
+    lines :func:`.detect_lines` finds with ``look`` (``lines``, when already found)."""
     h, w = image.shape[:2]
     debug: dict[str, Any] = {"evidence": evidence, "look": look} if keep_debug else {}
 
@@ -235,7 +235,7 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
 def _registered(evidence: LineEvidence, families: tuple[list[ImageLine], list[ImageLine]],
                 court: Court, pp: np.ndarray, model: ModelLines, ellipses: list[ImageEllipse],
                 gray: np.ndarray) -> tuple[Registration | None, float]:
-    """The best registration (:func:`register_court`, then :func:`_confirmed_by_objects`) and
+    """The best registration (:func:`.register_court`, then :func:`_confirmed_by_objects`) and
     its matched fraction; None if it matches too little of the court in view."""
     candidates = register_court(evidence, families, court, pp, model, ellipses=ellipses)
     if not candidates:

@@ -6,12 +6,14 @@ data: what a worker sends back).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..batch.sources import Frame
 from ..camera import Camera
+
+if TYPE_CHECKING:  # a batch's frame is only read here: frames does not depend on batch
+    from ..batch.sources import Frame
 
 
 @dataclass
@@ -23,7 +25,7 @@ class FrameResult:
     ``homography`` (ground lines only); ``keypoints`` and ``reference_points`` are the named
     ground and off-plane points found (pixels); ``reproj_rms_px`` the RMS distance of the
     matched line samples (and points) to the image evidence; ``std`` the standard deviations
-    of the camera from the line samples (:func:`line_fit_std`: ``focal_px``, ``cam_x`` ..
+    of the camera from the line samples (:func:`.line_fit_std`: ``focal_px``, ``cam_x`` ..
     ``cam_z`` in m, ``pan_deg``, ``tilt_deg``, ``roll_deg``), empty when they cannot fix it.
     """
 

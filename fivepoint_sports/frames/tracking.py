@@ -93,7 +93,7 @@ def track_frame(camera: Camera, gray: np.ndarray, model: ModelLines,
 class Tracker:
     """Calibrates the frames of one clip in order, tracking between cold detections.
 
-    ``step(image)`` returns the frame's :class:`FrameResult`; its ``method`` says how:
+    ``step(image)`` returns the frame's :class:`.FrameResult`; its ``method`` says how:
     ``five_point`` / ``homography`` (cold), ``tracked`` or ``tracked_fixed`` (the shot's fixed
     position). ``shot`` counts the cuts seen.
     """

@@ -335,7 +335,7 @@ def camera_errors(est: Camera, truth: Camera, symmetric: bool = False) -> dict[s
 
     Returns ``{"focal_rel": |f - f_true| / f_true, "position_m": ||C - C_true||,
     "rotation_deg": angle of R R_true^T}``.  With ``symmetric`` the better of ``est`` and its
-    half-turned equivalent (:meth:`Camera.half_turned`, the same view of a court that looks the
+    half-turned equivalent (:meth:`.Camera.half_turned`, the same view of a court that looks the
     same after a half turn) is scored; by default the pose must match as reported (CONVENTIONS.md
     fixes which of the two is reported).
     """

@@ -71,7 +71,7 @@ def chen_geometry(camera: Camera,
     return out
 
 
-def line_through(points: list[np.ndarray], margin: float = LINE_MARGIN) -> np.ndarray | None:
+def segment_through(points: list[np.ndarray], margin: float = LINE_MARGIN) -> np.ndarray | None:
     """(2, 2) segment along the line through ``points`` (finite ones), spanning them and
     ``margin`` of that span beyond each end; ``None`` with fewer than two distinct points."""
     pts = [np.asarray(p, float) for p in points if p is not None and np.isfinite(p).all()]

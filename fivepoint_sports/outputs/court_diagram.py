@@ -8,16 +8,12 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from ..courts.model import RGB, Court, Surface, paint_outlines
+from ..courts.model import Court, Surface, bgr, paint_outlines
 
 #: fractional bits of OpenCV's sub-pixel drawing
 SHIFT = 4
 #: a label: its text, where it starts (px) and its colour (BGR)
 Label = tuple[str, tuple[int, int], tuple[int, int, int]]
-
-
-def bgr(rgb: RGB) -> tuple[int, int, int]:
-    return (int(rgb[2]), int(rgb[1]), int(rgb[0]))
 
 
 @dataclass(frozen=True)

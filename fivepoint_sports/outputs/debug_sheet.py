@@ -128,5 +128,5 @@ class DebugSheets:
         try:
             path.write_bytes(record.debug_sheet)
         except OSError as exc:
-            raise OSError(f"cannot write the debug picture {str(path)!r} "
+            raise OSError(f"cannot write the debug sheet {str(path)!r} "
                           f"({exc.strerror or exc})") from None

@@ -12,7 +12,7 @@ entity paths are fixed by CONVENTIONS.md:
 
 ``birdseye/...`` (2-D, court metres X/Y)
     ``court`` the court lines (static); per frame Chen's construction (see
-    :func:`chen_geometry`): ``G_prime``, ``P0``, ``P1``, ``L2`` and, when an off-plane point was
+    :func:`.chen_geometry`): ``G_prime``, ``P0``, ``P1``, ``L2`` and, when an off-plane point was
     used, ``Pe``, ``E_prime``, ``L3``; ``footprint`` the image outline on the ground.
 ``image`` (2-D, pixels)
     the frame (JPEG), ``image/keypoints`` the keypoints found (reference points in another
@@ -58,7 +58,7 @@ import rerun.blueprint as rrb
 from ..camera import Camera
 from ..courts.model import Court
 from ..solve.covariance import STD_NAMES
-from .construction import chen_geometry, ground_footprint, line_through
+from .construction import chen_geometry, ground_footprint, segment_through
 from .viewer import grpc_url, port_open, stop_process_group, wait_for_port
 
 if TYPE_CHECKING:  # a record is only read here
@@ -470,11 +470,11 @@ class Recording:
             if p is not None and np.isfinite(p).all():
                 log(path, rr.Points2D([p], labels=[label], colors=colour,
                                       radii=self._point_radius))
-        seg = line_through([geo["G_prime"], geo["P1"], geo["P0"]])
+        seg = segment_through([geo["G_prime"], geo["P1"], geo["P0"]])
         if seg is not None:
             log(L2, rr.LineStrips2D([seg], labels=["L2"], colors=L2_RGB, radii=ui(1.5)))
         if reference is not None:
-            seg = line_through([geo["Pe"], geo["E_prime"], geo["G_prime"]])
+            seg = segment_through([geo["Pe"], geo["E_prime"], geo["G_prime"]])
             if seg is not None:
                 log(L3, rr.LineStrips2D([seg], labels=["L3"], colors=L3_RGB, radii=ui(1.5)))
         depth = self.footprint_depth_m or (float(np.linalg.norm(camera.centre[:2]))

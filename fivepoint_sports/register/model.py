@@ -22,7 +22,7 @@ class ModelLines:
     ``y_levels``: y of the lines along X; ``x_levels``: x of the lines along Y; ``samples``:
     (S, 3) points on the lines (every ``step`` m); ``tangents``: (S, 3) unit directions there;
     ``line_index``: (S,) which court line each sample lies on; ``thinning``: every how many
-    of the full samples these are (see :func:`_coarse`).
+    of the full samples these are (see :func:`coarse_model`).
     """
 
     y_levels: np.ndarray
@@ -59,7 +59,7 @@ def model_lines(court: Court, step: float = 0.5) -> ModelLines:
 def circle_chords(court: Court, model: ModelLines) -> list[tuple[float, ...]]:
     """The (xc, yc, r, x0, h) of every court circle or arc (of radius at least
     :data:`CIRCLE_MIN_RADIUS`) and court line x = x0 that meets it at painted points (half-chord
-    h): what :func:`circle_hypotheses` can use; empty when the court has none, and then its
+    h): what :func:`.circle_hypotheses` can use; empty when the court has none, and then its
     ellipse need not be looked for."""
     return [(float(c.centre[0]), float(c.centre[1]), float(c.radius), x0,
              math.sqrt(max(float(c.radius) ** 2 - (x0 - float(c.centre[0])) ** 2, 0.0)))

@@ -120,11 +120,11 @@ def score_hypotheses(Hs: np.ndarray, evidence: LineEvidence, model: ModelLines,
 
 def unexplained_support(camera: Camera, polylines: list[np.ndarray], pixels: np.ndarray,
                         shape: tuple[int, int]) -> float:
-    """How many of the ``pixels`` (:func:`_support_pixels`: of the detected court-direction
-    lines and of the detected ellipse) the camera's court (its ``polylines``) does not explain,
-    farther than 4 px from every projected court line: a camera that fits a look-alike edge (a
-    free zone's border, a board's foot) leaves the real line unexplained, one that shows a
-    corner of the court only leaves the circle."""
+    """How many of the ``pixels`` ((P, 2): those of the detected court-direction lines and of the
+    detected ellipse, as the search gathers them) the camera's court (its ``polylines``) does not
+    explain, farther than 4 px from every projected court line: a camera that fits a look-alike edge
+    (a free zone's border, a board's foot) leaves the real line unexplained, one that shows a corner
+    of the court only leaves the circle."""
     h, w = shape
     drawn = np.zeros((h, w), np.uint8)
     polylines = [p for p in polylines if len(p)]

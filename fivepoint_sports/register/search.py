@@ -121,7 +121,7 @@ def register_court(evidence: LineEvidence, families: tuple[list[ImageLine], list
 class _Search:
     """What every stage of the search scores and refines against: the frame's line evidence,
     the court and its model lines, the principal point (2,), and, computed once a frame, the
-    scores' :func:`line_gain` (H * W,) and the matching's :func:`ridge_floor`."""
+    scores' :func:`.line_gain` (H * W,) and the matching's :func:`.ridge_floor`."""
 
     evidence: LineEvidence
     court: Court
@@ -145,7 +145,7 @@ class _Search:
     def refined(self, H0: np.ndarray, schedule: tuple[float, ...], converge: bool = True
                 ) -> tuple[Camera, bool] | None:
         """The camera of the homography H0 (3, 3) refined through the ``schedule``'s levels
-        (:func:`refine_levels`) and whether every level ran; None when H0 gives no camera."""
+        (:func:`.refine_levels`) and whether every level ran; None when H0 gives no camera."""
         try:
             cam = camera_from_homography(H0, self.principal_point, self.image_size)
         except DegenerateConfigurationError:
@@ -251,7 +251,7 @@ def _finished(search: _Search, starts: list[tuple[Camera, bool]], n_wide: int,
               support: np.ndarray, n_all: int, n_plausible: int) -> list[Registration]:
     """The registrations of the starts (camera, whether it goes on through the other levels),
     in order: refined, in the reported frame, implausible cameras and near-duplicates of an
-    earlier one dropped, scored (less :data:`UNEXPLAINED_PENALTY` for the ``support`` pixels
+    earlier one dropped, scored (less :data:`.UNEXPLAINED_PENALTY` for the ``support`` pixels
     (P, 2) they leave unexplained); the starts from ``n_wide`` on (the narrow ones) only where
     they beat every camera before them."""
     evidence, court = search.evidence, search.court

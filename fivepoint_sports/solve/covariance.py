@@ -53,8 +53,8 @@ SINGULAR_RATIO = 1e-10
 def line_fit_covariance(camera: Camera, world_points: Any, image_points: Any, normals: Any,
                         line_index: Any, *, inlier_px: float = 3.0, fix_centre: bool = False,
                         line_error_px: float = LINE_ERROR_PX) -> np.ndarray | None:
-    """Covariance (7 x 7, in the order of :data:`PARAMETERS`) of a camera fitted to line samples
-    (as by :func:`refine_point_to_line`), with errors shared along each line: the residuals
+    """Covariance (7 x 7, in the order of :data:`.PARAMETERS`) of a camera fitted to line samples
+    (as by :func:`.refine_point_to_line`), with errors shared along each line: the residuals
     are modelled as a per-line offset (variance ``sa2``) plus independent noise (``se2``), so
     ``cov = se2 B + sa2 B (sum_l S_l S_l^T) B`` with ``B = (J^T J)^-1`` and ``S_l`` the sum of
     the Jacobian rows of line ``l``. ``se2`` is the within-line variance of the residuals;

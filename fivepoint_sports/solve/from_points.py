@@ -312,7 +312,7 @@ def calibrate_points(image_points: Any, world_points: Any, principal_point: Any,
         Restrict the closed forms tried (``five_point``, ``homography``, ``dlt3d``).
 
     Every applicable closed form is tried; the one with the lowest refined reprojection error wins.
-    Raises :class:`DegenerateConfigurationError` when none applies.
+    Raises :class:`.DegenerateConfigurationError` when none applies.
     """
     x, X, names = _as_arrays(image_points, world_points)
     if not (np.isfinite(x).all() and np.isfinite(X).all()):

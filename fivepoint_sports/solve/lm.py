@@ -79,7 +79,7 @@ def levenberg_marquardt(problem: LeastSquaresProblem[State], state: State, *,
     step lowers it by less than ``min_relative_drop`` of itself, when the step's size in
     residual units (``sqrt(delta^T diag(JtJ) delta)``) is at most ``min_step_ratio`` times the
     new residual norm (both converged), or after ``max_iterations``. Raises
-    :class:`DegenerateConfigurationError` if the start itself is not allowed.
+    :class:`.DegenerateConfigurationError` if the start itself is not allowed.
     """
     lin = problem.evaluate(state, True)
     if lin is None:

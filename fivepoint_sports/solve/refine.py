@@ -18,7 +18,7 @@ import numpy as np
 from ..camera import Camera, rodrigues
 from .lm import Damping, Linearisation, levenberg_marquardt
 
-#: parameter order of :attr:`Camera.covariance`
+#: parameter order of :attr:`.Camera.covariance`
 PARAMETERS = ("focal_px", "rot_x", "rot_y", "rot_z", "cam_x", "cam_y", "cam_z")
 
 

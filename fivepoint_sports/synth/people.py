@@ -12,8 +12,7 @@ from typing import Any
 import numpy as np
 
 from ..camera import Camera
-from ..courts.model import Court
-from .venue import BGR
+from ..courts.model import BGR, Court
 
 #: people are drawn as flat figures; for occlusion their plane stands this far (m) in front of
 #: their axis, the half depth of a body

@@ -45,7 +45,7 @@ import numpy as np
 
 from ..camera import Camera
 from ..courts.loader import load_court
-from ..courts.model import Court, ReferenceObject
+from ..courts.model import BGR, Court, ReferenceObject, bgr
 from .people import (
     BODY_HALF_DEPTH_M,
     CAP_SLOTS,
@@ -75,7 +75,7 @@ from .textures import (
     mesh_texture,
     texel_footprint,
 )
-from .venue import BGR, STAND_SIDES, bgr, side_frame, stand_frame, venue_for
+from .venue import STAND_SIDES, side_frame, stand_frame, venue_for
 
 #: clip frame rate and exposure: the shutter is open for this fraction of a frame interval
 SHUTTER_FRACTION = 0.5
@@ -1185,7 +1185,7 @@ def render_frame(court: Court | str, camera: Camera, size: tuple[int, int] | Non
         Seed of textures, venue, people and noise: same seed, same image.
     people : People, None or "auto"
         Who stands on the court: "auto" the sport's players and officials (a still moment,
-        by ``seed``), None nobody, or a :class:`People`.
+        by ``seed``), None nobody, or a :class:`.People`.
     time_s : float
         Clock shown on the scoreboard.
     blur_px : (2,) tuple

@@ -13,9 +13,9 @@ from typing import Any
 import cv2
 import numpy as np
 
-from ..courts.model import Court, paint_outlines
+from ..courts.model import BGR, Court, bgr, paint_outlines
 from .raster import fill_polygon, low_frequency_field, smoothstep
-from .venue import BGR, Venue, bgr, surface_style
+from .venue import Venue, surface_style
 
 
 @dataclass

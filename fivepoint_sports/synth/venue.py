@@ -11,12 +11,6 @@ import numpy as np
 
 from ..courts.model import Court
 
-BGR = tuple[int, int, int]
-
-
-def bgr(rgb: Sequence[int]) -> BGR:
-    return (int(rgb[2]), int(rgb[1]), int(rgb[0]))
-
 
 @dataclass(frozen=True)
 class Venue:

@@ -216,6 +216,15 @@ def test_calibrate_bad_principal_point(tmp_path: Path, value: str) -> None:
     assert "--principal-point must be two numbers" in result.output
 
 
+def test_debug_sheets_may_not_go_where_the_inputs_are(tmp_path: Path) -> None:
+    frame = tmp_path / "soccer_frame.jpg"
+    frame.write_bytes(SAMPLE_FRAME.read_bytes())
+    result = runner.invoke(app, ["calibrate", str(frame), "--court", "soccer", "--csv",
+                                 str(tmp_path / "c.csv"), "--debug-dir", str(tmp_path)])
+    assert result.exit_code == 1 and "holds inputs" in result.output
+    assert frame.read_bytes() == SAMPLE_FRAME.read_bytes() and not (tmp_path / "c.csv").exists()
+
+
 def test_a_write_failing_mid_run_keeps_the_rows_done(tmp_path: Path) -> None:
     debug = tmp_path / "d"
     (debug / "soccer_frame.jpg").mkdir(parents=True)  # where the picture goes: cannot write it
@@ -223,7 +232,7 @@ def test_a_write_failing_mid_run_keeps_the_rows_done(tmp_path: Path) -> None:
     result = runner.invoke(app, ["calibrate", str(SAMPLE_FRAME), str(SAMPLE_FRAME), "--court",
                                  "soccer", "--csv", str(out), "--debug-dir", str(debug)])
     assert result.exit_code == 1 and "Traceback" not in result.output
-    assert "cannot write the debug picture" in result.output
+    assert "cannot write the debug sheet" in result.output
     assert "--resume goes on" in result.output
     rows = read_camera_csv(out)
     assert len(rows) == 1 and rows[0]["status"] == "ok"  # the row is written before the picture

@@ -76,7 +76,6 @@ def test_surface_mask_covers_the_field_not_the_stands() -> None:
     assert mask[:60].mean() < 0.05
 
 
-
 def _crowd(rng: np.random.Generator, shape: tuple[int, ...], mean: float) -> np.ndarray:
     """Spectators: blobs of every grey level, textured at the scale of a head."""
     small = rng.uniform(mean - 60, mean + 60, (shape[0] // 6 + 1, shape[1] // 6 + 1))

@@ -20,7 +20,7 @@ from fivepoint_sports.outputs.construction import (
     chen_geometry,
     ground_footprint,
     l2_image_direction,
-    line_through,
+    segment_through,
 )
 from fivepoint_sports.outputs.recording import Recording
 
@@ -106,12 +106,12 @@ def test_chen_geometry_without_reference_and_unreachable_points():
 
 def test_line_through_spans_the_points_and_beyond():
     pts = [np.array([0.0, 0.0]), np.array([2.0, 1.0]), np.array([10.0, 5.0])]
-    seg = line_through(pts, margin=0.1)
+    seg = segment_through(pts, margin=0.1)
     length = math.hypot(10.0, 5.0)
     np.testing.assert_allclose(seg[0], -0.1 * np.array([10.0, 5.0]), atol=1e-12)
     np.testing.assert_allclose(seg[1], 1.1 * np.array([10.0, 5.0]), atol=1e-12)
     assert math.isclose(np.linalg.norm(seg[1] - seg[0]), 1.2 * length)
-    assert line_through([pts[0], np.full(2, np.nan)]) is None
+    assert segment_through([pts[0], np.full(2, np.nan)]) is None
 
 
 def test_footprint_is_the_image_outline_on_the_ground():
