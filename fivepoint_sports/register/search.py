@@ -1,17 +1,12 @@
-"""Which image lines are which court lines: a guided search over correspondences, then the camera
-refined to sub-pixel accuracy against the line pixels.
+"""The guided search that registers the court model to a frame's lines: which image lines are
+which court lines, and the camera they give.
 
-Hypotheses pair two image lines of each direction family with two court lines of each model
-direction (lines of constant y, lines of constant x): their four crossings give a homography.
-Geometrically impossible ones are pruned before any image lookup: a mirrored view, a focal
-length the orthogonality of r1 and r2 (principal point known, square pixels) cannot explain or
-that is out of range, a camera below the ground, too far, or low over the court (nothing
-stands on it; a cable camera flies high). The rest are scored by how well the
-projected model explains the line pixels (samples on every court line, straight or curved, near a
-line pixel count for; samples on the playing surface far from any line pixel count against).
-The best few are refined: model samples are projected, the ridge's maximum is found along each
-projected line's normal, and the camera (f, R, C) is adjusted by Levenberg-Marquardt on those
-point-to-line distances, with a shrinking search range and robust weights.
+:func:`register_court` puts the other rooms of :mod:`fivepoint_sports.register` together: the
+hypotheses of line (and circle) correspondences pruned by what a broadcast camera can be
+(:mod:`.hypotheses`), scored coarsely, then fully, against the line pixels (:mod:`.scoring`),
+the best few refined level by level against them (:mod:`.matching`), each from where the
+widest search puts it and, for the chosen, from where it stands with the narrow searches only;
+the distinct, plausible cameras come back best first with their matches.
 
 References: Farin et al., SPIE 2004 (line-correspondence search); Homayounfar et al., CVPR 2017
 (the evaluation on WorldCup 2014).
