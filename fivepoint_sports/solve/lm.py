@@ -1,7 +1,7 @@
 """One Levenberg-Marquardt loop for every camera refinement.
 
-A problem says what its cost and normal equations are at a state and how a step moves the state
-(:class:`LeastSquaresProblem`); the loop owns the damping. It takes only steps that lower the
+A problem says what its cost and its normal equations are at a state and how a step moves the
+state (:class:`LeastSquaresProblem`); the loop owns the damping. It takes only steps that lower the
 cost, so the result is never worse than the start. Marquardt's damping scales the normal
 equations' diagonal: ``(J^T W J + lam diag(J^T W J)) delta = -J^T W r`` (Marquardt 1963; H&Z,
 Sec. A6.2). An iteratively reweighted problem (Huber weights) recomputes its weights each time it
@@ -24,22 +24,21 @@ from ..errors import DegenerateConfigurationError
 State = TypeVar("State")
 
 
-@dataclass(frozen=True)
-class Linearisation:
-    """A problem at one state: its cost and, when asked for, its normal equations
-    ``JtJ`` (k, k) and gradient ``g = J^T W r`` (k,)."""
-
-    cost: float
-    JtJ: np.ndarray | None = None
-    g: np.ndarray | None = None
-
-
 class LeastSquaresProblem(Protocol[State]):
     """What the loop needs of a problem."""
 
-    def evaluate(self, state: State, jacobian: bool) -> Linearisation | None:
-        """The cost at ``state`` (and, with ``jacobian``, the normal equations); None where the
-        state is not allowed (a point behind the camera)."""
+    def start(self, state: State) -> tuple[float, np.ndarray, np.ndarray] | None:
+        """The cost and the normal equations at the starting ``state`` (from one evaluation of
+        the residuals: most calls take a few iterations, so a second would show); None where
+        the state is not allowed."""
+
+    def cost(self, state: State) -> float | None:
+        """The cost at ``state``; None where the state is not allowed (a point behind the
+        camera)."""
+
+    def normal_equations(self, state: State) -> tuple[np.ndarray, np.ndarray]:
+        """``J^T W J`` (k, k) and the gradient ``J^T W r`` (k,) at an allowed ``state`` (an
+        iteratively reweighted problem takes its weights there)."""
 
     def step(self, state: State, delta: np.ndarray) -> State | None:
         """``state`` moved by ``delta`` (k,); None where that leaves the allowed states (a focal
@@ -81,18 +80,17 @@ def levenberg_marquardt(problem: LeastSquaresProblem[State], state: State, *,
     new residual norm (both converged), or after ``max_iterations``. Raises
     :class:`.DegenerateConfigurationError` if the start itself is not allowed.
     """
-    lin = problem.evaluate(state, True)
-    if lin is None:
+    first = problem.start(state)
+    if first is None:
         raise DegenerateConfigurationError("the starting camera has points behind it")
-    cost = initial_cost = lin.cost
+    cost, JtJ, g = first
+    initial_cost = cost
     lam = damping.initial
     converged = False
     iteration = 0
     for iteration in range(1, max_iterations + 1):  # noqa: B007
-        JtJ, g = lin.JtJ, lin.g
-        assert JtJ is not None and g is not None
         diag = np.maximum(JtJ.diagonal(), 1e-12)
-        accepted = None
+        accepted, trial = None, None
         while lam < damping.max:
             A = JtJ.copy()
             A.flat[::len(diag) + 1] += lam * diag
@@ -102,22 +100,20 @@ def levenberg_marquardt(problem: LeastSquaresProblem[State], state: State, *,
                 lam *= 10.0
                 continue
             moved = problem.step(state, delta)
-            trial = None if moved is None else problem.evaluate(moved, False)
-            if trial is not None and trial.cost < cost:
+            trial = None if moved is None else problem.cost(moved)
+            if trial is not None and trial < cost:
                 accepted = moved
                 break
             lam *= 10.0
-        if accepted is None:
+        if accepted is None or trial is None:
             converged = True
             break
         lam = max(lam / 10.0, damping.min)
-        drop = (cost - trial.cost) / max(cost, 1e-300)
+        drop = (cost - trial) / max(cost, 1e-300)
         step_size = float(np.sqrt(diag @ (delta * delta)))
-        state, cost = accepted, trial.cost
-        lin = problem.evaluate(state, True)
-        assert lin is not None  # the trial at this state was allowed
+        state, cost = accepted, trial
+        JtJ, g = problem.normal_equations(state)
         if drop < min_relative_drop or step_size <= min_step_ratio * (math.sqrt(cost) + 1e-9):
             converged = True
             break
-    assert lin.JtJ is not None
-    return LMResult(state, cost, lin.JtJ, iteration, converged, initial_cost)
+    return LMResult(state, cost, JtJ, iteration, converged, initial_cost)

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from ..camera import Camera, rodrigues
-from .lm import Damping, Linearisation, levenberg_marquardt
+from .lm import Damping, levenberg_marquardt
 
 #: parameter order of :attr:`.Camera.covariance`
 PARAMETERS = ("focal_px", "rot_x", "rot_y", "rot_z", "cam_x", "cam_y", "cam_z")
@@ -114,13 +114,17 @@ class Reprojection:
     X: np.ndarray
     pp: np.ndarray
 
-    def evaluate(self, state: CameraState, jacobian: bool) -> Linearisation | None:
-        r, J, depth = residuals_and_jacobian(*state, self.pp, self.x, self.X, jacobian)
-        if depth <= 0:
-            return None
-        if J is None:
-            return Linearisation(float(r @ r))
-        return Linearisation(float(r @ r), J.T @ J, J.T @ r)
+    def start(self, state: CameraState) -> tuple[float, np.ndarray, np.ndarray] | None:
+        r, J, depth = residuals_and_jacobian(*state, self.pp, self.x, self.X)
+        return (float(r @ r), J.T @ J, J.T @ r) if depth > 0 else None
+
+    def cost(self, state: CameraState) -> float | None:
+        r, _, depth = residuals_and_jacobian(*state, self.pp, self.x, self.X, False)
+        return float(r @ r) if depth > 0 else None
+
+    def normal_equations(self, state: CameraState) -> tuple[np.ndarray, np.ndarray]:
+        r, J, _ = residuals_and_jacobian(*state, self.pp, self.x, self.X)
+        return J.T @ J, J.T @ r
 
     def step(self, state: CameraState, delta: np.ndarray) -> CameraState | None:
         return _moved(state, delta)
@@ -139,22 +143,32 @@ class PointToLine:
     huber_px: np.ndarray
     fix_centre: bool
 
-    def evaluate(self, state: CameraState, jacobian: bool) -> Linearisation | None:
-        e, J, depth = line_residuals_and_jacobian(*state, self.pp, self.x, self.X, self.n,
-                                                  jacobian)
-        if depth <= 0:
-            return None
-        a = np.abs(e)
-        huber = self.huber_px
-        rho = np.where(a <= huber, 0.5 * e * e, huber * (a - 0.5 * huber))
-        cost = float(np.sum(self.prior * rho))
-        if J is None:
-            return Linearisation(cost)
+    def start(self, state: CameraState) -> tuple[float, np.ndarray, np.ndarray] | None:
+        e, J, depth = line_residuals_and_jacobian(*state, self.pp, self.x, self.X, self.n)
+        return (self._huber_cost(e), *self._weighted_normal(e, J)) if depth > 0 else None
+
+    def cost(self, state: CameraState) -> float | None:
+        e, _, depth = line_residuals_and_jacobian(*state, self.pp, self.x, self.X, self.n,
+                                                  False)
+        return self._huber_cost(e) if depth > 0 else None
+
+    def normal_equations(self, state: CameraState) -> tuple[np.ndarray, np.ndarray]:
+        e, J, _ = line_residuals_and_jacobian(*state, self.pp, self.x, self.X, self.n)
+        return self._weighted_normal(e, J)
+
+    def _huber_cost(self, e: np.ndarray) -> float:
+        a, huber = np.abs(e), self.huber_px
+        return float(np.sum(self.prior * np.where(a <= huber, 0.5 * e * e,
+                                                   huber * (a - 0.5 * huber))))
+
+    def _weighted_normal(self, e: np.ndarray, J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The normal equations with the Huber weights at the residuals ``e``."""
         if self.fix_centre:
             J = J[:, :4]
+        a, huber = np.abs(e), self.huber_px
         weights = self.prior * np.where(a <= huber, 1.0, huber / np.maximum(a, 1e-12))
         Jw = J * weights[:, None]
-        return Linearisation(cost, J.T @ Jw, Jw.T @ e)
+        return J.T @ Jw, Jw.T @ e
 
     def step(self, state: CameraState, delta: np.ndarray) -> CameraState | None:
         return _moved(state, delta, self.fix_centre)

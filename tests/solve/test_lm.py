@@ -10,7 +10,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fivepoint_sports import DegenerateConfigurationError
-from fivepoint_sports.solve.lm import Damping, Linearisation, levenberg_marquardt
+from fivepoint_sports.solve.lm import Damping, levenberg_marquardt
 
 DAMPING = Damping(1e-3, 1e12, 1e-9)
 
@@ -25,16 +25,23 @@ class Exponential:
     max_b: float = np.inf
     forbid: bool = False
 
-    def evaluate(self, state: np.ndarray, jacobian: bool) -> Linearisation | None:
+    def start(self, state: np.ndarray) -> tuple[float, np.ndarray, np.ndarray] | None:
+        cost = self.cost(state)
+        return None if cost is None else (cost, *self.normal_equations(state))
+
+    def cost(self, state: np.ndarray) -> float | None:
         a, b = state
         if self.forbid or b > self.max_b:
             return None
+        r = a * np.exp(b * self.t) - self.y
+        return float(r @ r)
+
+    def normal_equations(self, state: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        a, b = state
         e = np.exp(b * self.t)
         r = a * e - self.y
-        if not jacobian:
-            return Linearisation(float(r @ r))
         J = np.stack([e, a * self.t * e], axis=1)
-        return Linearisation(float(r @ r), J.T @ J, J.T @ r)
+        return J.T @ J, J.T @ r
 
     def step(self, state: np.ndarray, delta: np.ndarray) -> np.ndarray | None:
         moved = state + delta
