@@ -16,7 +16,17 @@ What it measures (one table; every figure printed beside its target)
   completeness, and the pixel error of the four annotated points (the attack lines crossing the
   sidelines): our camera (or, without one, our homography) projects the dataset's
   ``court_points_m`` at Z = 0; median, 90th percentile and mean over all annotated points
-  (visibility 1 and 2).
+  (visibility 1 and 2); the wrong frames: ok, with a median point error over 1 % of the image
+  diagonal.
+* **Tennis broadcasts** (``tennis_real``, 260 stills of 163 clips, 1280 x 720 or 1920 x 1080)
+  and **Bundesliga** (``soccer_dfl``, 196 stills, 1138 x 640): the same figures over their
+  named court points (up to 14 and 26 a frame), without targets.
+* **Basketball** (``basketball_gasby``, 137 frames of EuroLeague and Israeli-league broadcasts,
+  640 x 360 and 1280 x 720): completeness; the IoU in the image of the annotated court region
+  against the court our camera draws (inside its boundary lines), over the calibrated frames
+  and with failures counted 0, and of the paint, the three-point areas and the centre circle;
+  the wrong frames (ok with a court IoU under 0.7); also split into the EuroLeague frames and
+  the rest.
 * **Renders** (``fivepoint_sports.synth.clip.render_clip``, one short clip per sport with a fixed
   seed, or one per seed of ``--render-seeds`` pooled, 1280 x 720, in a temporary folder):
   completeness, keypoint error (the named keypoints we report against the visible truth points,
@@ -108,6 +118,7 @@ from fivepoint_sports.lab.evaluation import (  # noqa: E402
     keypoint_errors,
     project_camera_points,
     project_plane_points,
+    region_iou,
     shift_homography,
     summarise,
 )
@@ -129,13 +140,15 @@ TARGETS = {
     "wc14_complete": 0.90, "wc14_iou_part": 0.95, "wc14_iou_whole": 0.90, "wc14_focal": 0.03,
     "vnl_complete": 0.95, "vnl_kp_median": 3.0, "vnl_kp_p90": 8.0,
     "render_complete": 0.98, "render_focal": 0.01, "render_rotation": 0.2,
+    "gasby_complete": 0.90, "gasby_iou_court": 0.90, "gasby_wrong": 0.02,
     "time_ms": 300.0,
 }
 
 CSV_FIELDS = (
     "dataset", "frame", "status", "error", "method", "time_ms", "n_points", "reproj_rms_px",
     "focal_px", "cam_x", "cam_y", "cam_z", "pan_deg", "tilt_deg", "roll_deg",
-    "iou_part", "iou_whole", "goal_in_view", "focal_rel_err", "position_err_m",
+    "iou_part", "iou_whole", "iou_court", "iou_paint", "iou_three_point", "iou_centre_circle",
+    "goal_in_view", "focal_rel_err", "position_err_m",
     "rotation_err_deg", "kp_n", "kp_median_px", "kp_max_px", "reproj_n", "reproj_median_px",
     "reproj_max_px", "h11", "h12", "h13", "h21", "h22", "h23", "h31", "h32", "h33",
 )
@@ -151,7 +164,8 @@ class Truth:
 
     ``H``: GT court-plane homography; ``camera``: true (renders) or derived (WC14) camera;
     ``camera_checked``: whether ``camera`` is good enough to score focal/position against;
-    ``points``: GT pixels of named points; ``points_m``: their court coordinates.
+    ``points``: GT pixels of named points; ``points_m``: their court coordinates;
+    ``regions``: annotated polygons of court regions.
     """
 
     dataset: str
@@ -163,6 +177,10 @@ class Truth:
     points: dict[str, tuple[float, float]] = field(default_factory=dict)
     points_m: dict[str, tuple[float, float, float]] = field(default_factory=dict)
     goal_in_view: bool | None = None
+    #: annotated image regions (basketball): class -> polygons (flat x, y lists, pixels)
+    regions: dict[str, list[list[float]]] = field(default_factory=dict)
+    #: the clip or game a still comes from
+    group: str = ""
 
 
 @dataclass
@@ -291,6 +309,11 @@ class FrameOutcome:
     reproj_errors: list[float] = field(default_factory=list)
     #: |error| / reported std of focal, cam x, y, z, pan, tilt, roll (NaN without a std)
     std_ratio: np.ndarray = field(default_factory=lambda: np.full(7, np.nan))
+    #: IoU in the image of each annotated court region (basketball): court, paint, ... (NaN
+    #: for an annotated region of a frame not calibrated)
+    region_iou: dict[str, float] = field(default_factory=dict)
+    image_size: tuple[int, int] | None = None
+    group: str = ""
 
     @property
     def ok(self) -> bool:
@@ -495,13 +518,29 @@ def run_wc14(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome],
     return outs
 
 
-def vnl_frames(limit: int | None) -> Iterator[tuple[np.ndarray | None, Truth]]:
-    root = DATA / "volleyball_vnl"
+#: the real sets of named court points: key -> (folder in DATA, court, table label, frame size
+#: for the time row)
+POINT_SETS = {
+    "vnl": ("volleyball_vnl", "volleyball", "VNL volleyball", "1138x640"),
+    "tennis": ("tennis_real", "tennis", "tennis broadcasts", "1280x720 / 1920x1080"),
+    "dfl": ("soccer_dfl", "soccer", "Bundesliga", "1138x640"),
+}
+#: a calibrated frame of a point set is wrong when its points' median error exceeds this share
+#: of the image diagonal (13-15 px at the sets' sizes; their labels fit a plane homography to
+#: 0.5-4 px)
+WRONG_POINT_SHARE = 0.01
+
+
+def point_frames(key: str, limit: int | None) -> Iterator[tuple[np.ndarray | None, Truth]]:
+    """The frames of a set of named court points (``annotations.json``: ``court_points_m`` and
+    per frame ``keypoints_px`` with ``visibility``, and ``image_size`` per frame or for the
+    set), in natural order; every annotated point counts (visibility 1 and 2)."""
+    root = DATA / POINT_SETS[key][0]
     ann = json.loads((root / "annotations.json").read_text())
-    size = tuple(ann.get("image_size", (1138, 640)))
     court_pts = {n: (float(p[0]), float(p[1]), 0.0) for n, p in ann["court_points_m"].items()}
     for name in sorted(ann["frames"], key=_natural_key)[:limit]:
         fr = ann["frames"][name]
+        size = tuple(fr.get("image_size", ann.get("image_size", (1138, 640))))
         vis = fr.get("visibility", {})
         pts = {n: (float(u), float(v)) for n, (u, v) in fr["keypoints_px"].items()
                if n in court_pts and vis.get(n, 2) >= 1}
@@ -513,21 +552,88 @@ def vnl_frames(limit: int | None) -> Iterator[tuple[np.ndarray | None, Truth]]:
                                    np.array([pts[n] for n in names]))
             except ValueError:
                 H = None
-        truth = Truth("vnl", name, size, H=H, points=pts,
-                      points_m={n: court_pts[n] for n in names})
+        truth = Truth(key, name, size, H=H, points=pts,
+                      points_m={n: court_pts[n] for n in names}, group=fr.get("group", ""))
         yield cv2.imread(str(root / "images" / name), cv2.IMREAD_COLOR), truth
 
 
-def run_vnl(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome], None]
-            ) -> list[FrameOutcome]:
-    court = load_court("volleyball")
+def run_point_set(calib: Calibrator, key: str, limit: int | None,
+                  log: Callable[[FrameOutcome], None]) -> list[FrameOutcome]:
+    court = load_court(POINT_SETS[key][1])
     outs = []
-    for image, truth in vnl_frames(limit):
+    for image, truth in point_frames(key, limit):
         out = calibrate(calib, image, court, truth)
+        out.image_size, out.group = truth.image_size, truth.group
 
         def score(out: FrameOutcome = out, truth: Truth = truth) -> None:
             if out.ok:
                 score_points(out, truth)
+
+        safely(out, score)
+        log(out)
+        outs.append(out)
+    return outs
+
+
+def basketball_regions(court: Court) -> dict[str, Callable[[np.ndarray, np.ndarray], np.ndarray]]:
+    """The annotated classes of basketball_gasby as regions of the court model (at its lines'
+    centre-lines): the court inside its boundary lines, the two restricted areas (the paint),
+    the two three-point areas, the centre circle."""
+    kp = court.keypoints
+    ex, sy = kp["right_far_corner"][:2]
+    lane_x, lane_y = kp["right_far_lane_corner"][:2]
+    join_x, corner_y = kp["right_far_three_point_arc_end"][:2]
+    arc = next(line for line in court.lines if line.kind == "arc" and "three_point" in line.name
+               and line.centre is not None and line.centre[0] > 0)
+    rim_x, r3 = float(arc.centre[0]), arc.radius
+    r_centre = next(line for line in court.lines if line.name == "centre_circle").radius
+
+    def three_point(X: np.ndarray, Y: np.ndarray) -> np.ndarray:
+        ax = np.abs(X)
+        straight = (ax >= join_x) & (np.abs(Y) <= corner_y)
+        return (ax <= ex) & (straight | ((ax < join_x) & (np.hypot(ax - rim_x, Y) <= r3)))
+
+    return {
+        "court": lambda X, Y: (np.abs(X) <= ex) & (np.abs(Y) <= sy),
+        "paint": lambda X, Y: (np.abs(X) >= lane_x) & (np.abs(X) <= ex) & (np.abs(Y) <= lane_y),
+        "three_point": three_point,
+        "centre_circle": lambda X, Y: np.hypot(X, Y) <= r_centre,
+    }
+
+
+#: basketball_gasby's classes -> our regions
+GASBY_CLASSES = {"basketball-court": "court", "Paint": "paint",
+                 "three point line": "three_point", "Center-circle": "centre_circle"}
+#: a calibrated basketball frame is wrong when its court region's IoU is under this
+GASBY_WRONG_IOU = 0.7
+
+
+def gasby_frames(limit: int | None) -> Iterator[tuple[np.ndarray | None, Truth]]:
+    root = DATA / "basketball_gasby"
+    ann = json.loads((root / "annotations.json").read_text())
+    for name in sorted(ann["frames"], key=_natural_key)[:limit]:
+        fr = ann["frames"][name]
+        regions = {GASBY_CLASSES[k]: v for k, v in fr["polygons_px"].items()
+                   if k in GASBY_CLASSES}
+        truth = Truth("gasby", name, tuple(fr["image_size"]), regions=regions,
+                      group=fr.get("game", ""))
+        yield cv2.imread(str(root / "images" / name), cv2.IMREAD_COLOR), truth
+
+
+def run_gasby(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome], None]
+              ) -> list[FrameOutcome]:
+    court = load_court("basketball")
+    inside = basketball_regions(court)
+    outs = []
+    for image, truth in gasby_frames(limit):
+        out = calibrate(calib, image, court, truth)
+        out.region_iou = dict.fromkeys(truth.regions, float("nan"))
+        out.image_size, out.group = truth.image_size, truth.group
+
+        def score(out: FrameOutcome = out, truth: Truth = truth) -> None:
+            if out.ok and out.H is not None:
+                out.region_iou = {k: region_iou(out.H, inside[k], polys, truth.image_size)
+                                  for k, polys in truth.regions.items()}
 
         safely(out, score)
         log(out)
@@ -632,6 +738,7 @@ class FrameCsv:
             "n_points": getattr(res, "n_points", ""),
             "reproj_rms_px": getattr(res, "reproj_rms_px", ""),
             "iou_part": o.iou_part, "iou_whole": o.iou_whole,
+            **{f"iou_{k}": v for k, v in o.region_iou.items()},
             "goal_in_view": "" if o.goal_in_view is None else int(o.goal_in_view),
             "focal_rel_err": o.focal_rel, "position_err_m": o.position_m,
             "rotation_err_deg": o.rotation_deg,
@@ -807,27 +914,76 @@ def wc14_stability_row(name: str, base: list[FrameOutcome],
                f"{' | '.join(means)} / {' | '.join(moved)} of {len(base)}")
 
 
-def vnl_rows(outs: list[FrameOutcome]) -> list[Row]:
-    name = "VNL volleyball"
-    rows = [completeness_row(name, outs, TARGETS["vnl_complete"])]
+def point_rows(key: str, outs: list[FrameOutcome]) -> list[Row]:
+    """A point set's rows: completeness, the pixel error of every annotated point (median, p90,
+    mean; a point projected behind the camera counts as infinite), the wrong frames, the time.
+    VNL's figures have targets; the others are reported."""
+    _, _, name, size = POINT_SETS[key]
+    vnl = key == "vnl"
+    rows = [completeness_row(name, outs, TARGETS["vnl_complete"] if vnl else None)]
     errs = [e for o in outs if o.ok for e in o.reproj_errors]
     finite = [e for e in errs if math.isfinite(e)]
     s = summarise(finite)
     behind = len(errs) - len(finite)
-    # percentiles over all points, a point projected behind the camera counting as infinite
     a = np.array(errs) if errs else np.array([np.nan])
     med = float(np.median(a)) if errs else float("nan")
     p90 = float(np.percentile(a, 90)) if errs else float("nan")
     extra = f", {behind} behind the camera" if behind else ""
     rows.append(Row(name, "point error median (px), our camera -> court_points_m",
                     "-" if not errs else f"{med:.2f} (n={len(errs)} points{extra})",
-                    f"<= {TARGETS['vnl_kp_median']:g}", _check(med, TARGETS["vnl_kp_median"],
-                                                                False) if errs else None))
+                    f"<= {TARGETS['vnl_kp_median']:g}" if vnl else "",
+                    _check(med, TARGETS["vnl_kp_median"], False) if errs and vnl else None))
     rows.append(Row(name, "point error p90 / mean (px)",
                     "-" if not errs else f"{p90:.2f} / {s.mean:.2f}",
-                    f"<= {TARGETS['vnl_kp_p90']:g} (p90)",
-                    _check(p90, TARGETS["vnl_kp_p90"], False) if errs else None))
-    rows.append(time_row(name, outs, "1138x640", False))
+                    f"<= {TARGETS['vnl_kp_p90']:g} (p90)" if vnl else "",
+                    _check(p90, TARGETS["vnl_kp_p90"], False) if errs and vnl else None))
+    rows.append(wrong_points_row(name, outs))
+    rows.append(time_row(name, outs, size, False))
+    return rows
+
+
+def wrong_points_row(name: str, outs: list[FrameOutcome]) -> Row:
+    """The frames reported ok whose points' median error exceeds :data:`WRONG_POINT_SHARE` of
+    the image diagonal: a wrong camera the tool did not know was wrong."""
+    wrong = [o for o in outs if o.ok and o.reproj_errors and o.image_size is not None
+             and np.median(o.reproj_errors) > WRONG_POINT_SHARE * math.hypot(*o.image_size)]
+    ok = sum(o.ok for o in outs)
+    return Row(name, f"wrong frames: ok with median point error > {100 * WRONG_POINT_SHARE:g} % "
+                     "of the diagonal", f"{len(wrong)} of {ok} ok")
+
+
+def gasby_rows(name: str, outs: list[FrameOutcome]) -> list[Row]:
+    """basketball_gasby's rows: completeness, the court region's IoU (calibrated, and failures
+    counted 0), the paint's, three-point areas' and centre circle's IoU (failures 0), the
+    wrong frames (ok with a court IoU under :data:`GASBY_WRONG_IOU`), the time."""
+    rows = [completeness_row(name, outs, TARGETS["gasby_complete"])]
+
+    def iou(o: FrameOutcome, k: str) -> float:
+        v = o.region_iou.get(k, float("nan")) if o.ok else 0.0
+        return 0.0 if o.ok and not math.isfinite(v) else v
+
+    cal = summarise(o.region_iou.get("court") for o in outs if o.ok)
+    every = summarise(iou(o, "court") for o in outs)
+    rows.append(Row(name, "court IoU mean / median (%), calibrated frames",
+                    "-" if cal.n == 0 else f"{_pct(cal.mean)} / {_pct(cal.median)} (n={cal.n})"))
+    rows.append(Row(name, "court IoU mean / median (%), failures as 0",
+                    "-" if every.n == 0 else
+                    f"{_pct(every.mean)} / {_pct(every.median)} (n={every.n})",
+                    f">= {100 * TARGETS['gasby_iou_court']:g} % (mean)",
+                    _check(every.mean, TARGETS["gasby_iou_court"], True) if every.n else None))
+    parts = []
+    for k, label in (("paint", "paint"), ("three_point", "three-point"),
+                     ("centre_circle", "centre circle")):
+        sk = summarise(iou(o, k) for o in outs if k in o.region_iou)
+        parts.append(f"{label} {_pct(sk.mean)} (n={sk.n})")
+    rows.append(Row(name, "IoU mean (%), failures as 0, where annotated", ", ".join(parts)))
+    wrong = sum(o.ok and iou(o, "court") < GASBY_WRONG_IOU for o in outs)
+    frac = wrong / len(outs) if outs else float("nan")
+    rows.append(Row(name, f"wrong frames: ok with court IoU < {GASBY_WRONG_IOU:g}",
+                    f"{wrong} of {len(outs)} = {_pct(frac)} %",
+                    f"<= {100 * TARGETS['gasby_wrong']:g} %",
+                    _check(frac, TARGETS["gasby_wrong"], False) if outs else None))
+    rows.append(time_row(name, outs, "640x360 / 1280x720", False))
     return rows
 
 
@@ -913,7 +1069,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="self-test noise seed")
     parser.add_argument("--skip", nargs="*", default=[],
                         choices=["wc14", "wc14-stability", "wc14-resolution", "vnl",
-                                 "renders"],
+                                 "tennis", "dfl", "gasby", "renders"],
                         help="sections to leave out")
     parser.add_argument("--render-seeds", type=int, nargs="+", default=[RENDER_SEED],
                         help=f"render seeds, each a clip per sport, pooled (default "
@@ -939,7 +1095,8 @@ def main(argv: list[str] | None = None) -> int:
     have_data = data.is_dir()
     try:
         if not have_data:
-            notes.append(f"{data} not found: WC14 and VNL sections skipped")
+            notes.append(f"{data} not found: WC14, VNL, tennis, Bundesliga and basketball "
+                         "sections skipped")
             print(notes[-1], file=sys.stderr)
         if have_data and "wc14" not in args.skip:
             if (data / "wc14" / "annotations.json").is_file():
@@ -973,21 +1130,41 @@ def main(argv: list[str] | None = None) -> int:
                 rows += wc14_rows(f"WC14, no goal in view ({len(rest)})", rest, False)
             else:
                 notes.append("wc14/annotations.json not found: WC14 skipped")
-        if have_data and "vnl" not in args.skip:
-            if (data / "volleyball_vnl" / "annotations.json").is_file():
+        for key in POINT_SETS:
+            if not have_data or key in args.skip:
+                continue
+            if (data / POINT_SETS[key][0] / "annotations.json").is_file():
                 t0 = time.perf_counter()
-                outs = run_vnl(calib, args.limit, csv_out)
-                timings["vnl"] = time.perf_counter() - t0
-                rows += vnl_rows(outs)
-                notes.append("VNL frames are 1138 x 640 grey-scale (resized from a stretched "
-                             "640 x 640 export; square pixels, principal point at the image "
-                             "centre, so no 1280 x 720 time target); the four points are scored "
-                             "at the dataset's court_points_m (+-3.0, +-4.5 m: attack line x "
-                             "sideline as annotated, on the sideline's outer edge; the court "
-                             "model's line-centre crossings are 2.5 cm inside, ~1 px); every "
-                             "annotated point counts (visibility 1 and 2)")
+                outs = run_point_set(calib, key, args.limit, csv_out)
+                timings[key] = time.perf_counter() - t0
+                rows += point_rows(key, outs)
             else:
-                notes.append("volleyball_vnl/annotations.json not found: VNL skipped")
+                notes.append(f"{POINT_SETS[key][0]}/annotations.json not found: skipped")
+        if any(k in timings for k in POINT_SETS):
+            notes.append("the point sets: our camera (or, without one, our homography) "
+                         "projects each set's court_points_m; every annotated point counts "
+                         "(visibility 1 and 2); VNL's frames are 1138 x 640 grey-scale (a "
+                         "stretched 640 x 640 export resized to square pixels), its four points "
+                         "the attack lines x sidelines on the sideline's outer edge (the model's "
+                         "line-centre crossings are 2.5 cm inside, ~1 px); tennis_real and "
+                         "soccer_dfl are independent stills, main and other cameras")
+        if have_data and "gasby" not in args.skip:
+            if (data / "basketball_gasby" / "annotations.json").is_file():
+                t0 = time.perf_counter()
+                outs = run_gasby(calib, args.limit, csv_out)
+                timings["gasby"] = time.perf_counter() - t0
+                euro = [o for o in outs if "EuroLeague" in o.group]
+                rest = [o for o in outs if "EuroLeague" not in o.group]
+                rows += gasby_rows(f"basketball_gasby ({len(outs)} frames)", outs)
+                for league, part in (("EuroLeague", euro), ("Israeli league", rest)):
+                    if part and len(part) < len(outs):
+                        rows += gasby_rows(f"basketball_gasby, {league} ({len(part)})", part)
+                notes.append("basketball_gasby: IoU in the image of the annotated polygons "
+                             "(rough) against the regions our camera draws (the court inside "
+                             "its boundary lines, both paints, both three-point areas, the centre "
+                             "circle, at the model's line centre-lines); failures count 0")
+            else:
+                notes.append("basketball_gasby/annotations.json not found: skipped")
         if "renders" not in args.skip:
             try:
                 import fivepoint_sports.synth.clip  # noqa: F401

@@ -24,7 +24,7 @@ camera errors (relative focal, position, rotation angle) and robust summaries.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -281,6 +281,47 @@ def iou_whole(H_gt: Any, H_pred: Any, image_size: ImageSize,
     safe = np.where(ok, bw, 1.0)
     claimed = ok & (np.abs(bx / safe) <= half_l) & (np.abs(by / safe) <= half_w)
     return _iou(in_pitch, claimed)
+
+
+
+def region_mask(H: Any, inside: Callable[[np.ndarray, np.ndarray], np.ndarray],
+                image_size: ImageSize) -> np.ndarray:
+    """(h, w) bool: the pixels (centres) whose ground point through ``H`` lies in a court
+    region, ``inside(X, Y)`` on arrays of court metres; pixels that do not see the ground in
+    front of the camera (above the horizon) are outside."""
+    w, h = image_size
+    v, u = np.mgrid[0:h, 0:w]
+    ground = back_project_pixels(orient_homography(H, image_size),
+                                 np.column_stack([u.ravel(), v.ravel()]))
+    with np.errstate(invalid="ignore"):
+        mask = np.asarray(inside(ground[:, 0], ground[:, 1]), bool)
+    return (mask & np.isfinite(ground[:, 0])).reshape(h, w)
+
+
+def polygons_mask(polygons: Iterable[Any], image_size: ImageSize) -> np.ndarray:
+    """(h, w) bool: the pixels (centres) that annotated polygons (each a flat ``[x, y, x, y,
+    ...]`` list or an (N, 2) array, pixels) cover."""
+    import cv2
+
+    w, h = image_size
+    mask = np.zeros((h, w), np.uint8)
+    for poly in polygons:
+        pts = np.round(np.asarray(poly, float).reshape(-1, 2)).astype(np.int32)
+        if len(pts) >= 3:
+            cv2.fillPoly(mask, [pts], 1)
+    return mask.astype(bool)
+
+
+def region_iou(H: Any, inside: Callable[[np.ndarray, np.ndarray], np.ndarray],
+               polygons: Iterable[Any], image_size: ImageSize) -> float:
+    """IoU in the image of a court region as ``H`` draws it (:func:`region_mask`) and the
+    annotated polygons of that region (:func:`polygons_mask`): the score of a calibration
+    against region annotations (basketball's court, paint, three-point area); NaN where
+    neither covers a pixel."""
+    pred = region_mask(H, inside, image_size)
+    gt = polygons_mask(polygons, image_size)
+    union = int(np.count_nonzero(pred | gt))
+    return float(np.count_nonzero(pred & gt)) / union if union else float("nan")
 
 
 def shift_homography(H: Any, dx: float, dy: float = 0.0) -> np.ndarray:

@@ -25,6 +25,8 @@ from fivepoint_sports.lab.evaluation import (
     project_camera_points,
     project_court_keypoints,
     project_plane_points,
+    region_iou,
+    region_mask,
     rotation_angle_deg,
     shift_homography,
     summarise,
@@ -163,6 +165,28 @@ def test_iou_part_uses_the_given_pitch():
 # -- keypoints and projections -------------------------------------------------------------------
 
 
+def test_region_iou_of_a_court_region_against_its_polygon():
+    # the top-down camera sees a 40 x 22.5 m window at 40 px a metre: a 10 x 5 m rectangle is
+    # a 400 x 200 px polygon; the same one moved 2.5 m along X overlaps it by three quarters
+    cam = top_down()
+    H = cam.homography
+
+    def box(x0: float):
+        return lambda X, Y: (np.abs(X - x0) <= 5.0) & (np.abs(Y) <= 2.5)
+
+    corners = cam.project(np.array([[-5, -2.5, 0], [5, -2.5, 0], [5, 2.5, 0], [-5, 2.5, 0.0]]))
+    assert region_iou(H, box(0.0), [corners.ravel().tolist()], SIZE) > 0.99
+    assert region_iou(H, box(2.5), [corners], SIZE) == pytest.approx(0.75 / 1.25, abs=0.01)
+    assert region_iou(H, box(100.0), [corners], SIZE) == 0.0  # far out of view
+    assert math.isnan(region_iou(H, box(100.0), [], SIZE))
+    # a camera that sees the horizon: the rows above it are sky, not ground behind the camera
+    level = Camera.look_at([0.0, -60.0, 10.0], [0.0, 40.0, 0.0], 900.0, PP)
+    mask = region_mask(level.homography, lambda X, Y: np.ones_like(X, bool), SIZE)
+    horizon = PP[1] - 900.0 * math.tan(math.radians(90.0 - level.tilt_deg))
+    rows = np.nonzero(mask.all(axis=1))[0]
+    assert not mask[: int(horizon) - 1].any() and abs(rows.min() - horizon) < 1.5
+
+
 def test_keypoint_errors_of_known_offsets():
     pred = {"a": (10.0, 10.0), "b": (0.0, 0.0), "c": (float("nan"), 1.0), "only_pred": (1, 1)}
     gt = {"a": (13.0, 14.0, 2), "b": [0.0, 0.0], "c": (1.0, 1.0), "only_gt": (5.0, 5.0)}
@@ -270,7 +294,8 @@ def test_benchmark_skips_cleanly_without_data(tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(bench, "DATA", tmp_path / "no_such_folder")
     assert bench.main(["--self-test", "exact", "--skip", "renders"]) == 0
     captured = capsys.readouterr()
-    assert "not found: WC14 and VNL sections skipped" in captured.err + captured.out
+    assert "not found: WC14, VNL, tennis, Bundesliga and basketball sections skipped" in (
+        captured.err + captured.out)
 
 
 @pytest.mark.skipif(not (WC14 / "annotations.json").is_file(),
@@ -284,7 +309,8 @@ def test_benchmark_self_test_on_real_data(tmp_path, capsys):
     assert "100.0 / 100.0 (n=3)" in out
     assert "100.0 | 100.0 | 100.0 / 0 | 0 | 0 of 3" in out  # the oracle is perturbation-proof
     rows = (tmp_path / "real_data_frames.csv").read_text().splitlines()
-    assert len(rows) == 1 + 3 + (3 if (WC14.parent / "volleyball_vnl").is_dir() else 0)
+    sets = ("volleyball_vnl", "tennis_real", "soccer_dfl", "basketball_gasby")
+    assert len(rows) == 1 + 3 + 3 * sum((WC14.parent / s).is_dir() for s in sets)
 
 
 def test_benchmark_stability_row_counts_moved_frames():
