@@ -116,6 +116,7 @@ from fivepoint_sports.lab.evaluation import (  # noqa: E402
     iou_part,
     iou_whole,
     keypoint_errors,
+    pixels_on_ground,
     project_camera_points,
     project_plane_points,
     region_iou,
@@ -632,7 +633,8 @@ def run_gasby(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome]
 
         def score(out: FrameOutcome = out, truth: Truth = truth) -> None:
             if out.ok and out.H is not None:
-                out.region_iou = {k: region_iou(out.H, inside[k], polys, truth.image_size)
+                ground = pixels_on_ground(out.H, truth.image_size)
+                out.region_iou = {k: region_iou(ground, inside[k], polys)
                                   for k, polys in truth.regions.items()}
 
         safely(out, score)

@@ -284,18 +284,25 @@ def iou_whole(H_gt: Any, H_pred: Any, image_size: ImageSize,
 
 
 
-def region_mask(H: Any, inside: Callable[[np.ndarray, np.ndarray], np.ndarray],
-                image_size: ImageSize) -> np.ndarray:
-    """(h, w) bool: the pixels (centres) whose ground point through ``H`` lies in a court
-    region, ``inside(X, Y)`` on arrays of court metres; pixels that do not see the ground in
-    front of the camera (above the horizon) are outside."""
+def pixels_on_ground(H: Any, image_size: ImageSize) -> np.ndarray:
+    """(h, w, 2): the court point (m) each pixel centre sees through ``H``, NaN where it does
+    not see the ground in front of the camera (above the horizon). Computed once a frame, for
+    every region scored on it."""
     w, h = image_size
     v, u = np.mgrid[0:h, 0:w]
     ground = back_project_pixels(orient_homography(H, image_size),
                                  np.column_stack([u.ravel(), v.ravel()]))
+    return ground.reshape(h, w, 2)
+
+
+def region_mask(ground: np.ndarray, inside: Callable[[np.ndarray, np.ndarray], np.ndarray]
+                ) -> np.ndarray:
+    """(h, w) bool: the pixels whose ground point (:func:`pixels_on_ground`) lies in a court
+    region, ``inside(X, Y)`` on arrays of court metres; pixels above the horizon are outside."""
+    X, Y = ground[..., 0], ground[..., 1]
     with np.errstate(invalid="ignore"):
-        mask = np.asarray(inside(ground[:, 0], ground[:, 1]), bool)
-    return (mask & np.isfinite(ground[:, 0])).reshape(h, w)
+        mask = np.asarray(inside(X, Y), bool)
+    return mask & np.isfinite(X)
 
 
 def polygons_mask(polygons: Iterable[Any], image_size: ImageSize) -> np.ndarray:
@@ -312,14 +319,15 @@ def polygons_mask(polygons: Iterable[Any], image_size: ImageSize) -> np.ndarray:
     return mask.astype(bool)
 
 
-def region_iou(H: Any, inside: Callable[[np.ndarray, np.ndarray], np.ndarray],
-               polygons: Iterable[Any], image_size: ImageSize) -> float:
-    """IoU in the image of a court region as ``H`` draws it (:func:`region_mask`) and the
-    annotated polygons of that region (:func:`polygons_mask`): the score of a calibration
-    against region annotations (basketball's court, paint, three-point area); NaN where
-    neither covers a pixel."""
-    pred = region_mask(H, inside, image_size)
-    gt = polygons_mask(polygons, image_size)
+def region_iou(ground: np.ndarray, inside: Callable[[np.ndarray, np.ndarray], np.ndarray],
+               polygons: Iterable[Any]) -> float:
+    """IoU in the image of a court region as a camera draws it (:func:`region_mask` of its
+    :func:`pixels_on_ground`) and the annotated polygons of that region
+    (:func:`polygons_mask`): the score of a calibration against region annotations
+    (basketball's court, paint, three-point area); NaN where neither covers a pixel."""
+    h, w = ground.shape[:2]
+    pred = region_mask(ground, inside)
+    gt = polygons_mask(polygons, (w, h))
     union = int(np.count_nonzero(pred | gt))
     return float(np.count_nonzero(pred & gt)) / union if union else float("nan")
 

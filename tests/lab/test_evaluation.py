@@ -21,6 +21,7 @@ from fivepoint_sports.lab.evaluation import (
     iou_whole,
     keypoint_errors,
     orient_homography,
+    pixels_on_ground,
     plane_grid,
     project_camera_points,
     project_court_keypoints,
@@ -175,13 +176,16 @@ def test_region_iou_of_a_court_region_against_its_polygon():
         return lambda X, Y: (np.abs(X - x0) <= 5.0) & (np.abs(Y) <= 2.5)
 
     corners = cam.project(np.array([[-5, -2.5, 0], [5, -2.5, 0], [5, 2.5, 0], [-5, 2.5, 0.0]]))
-    assert region_iou(H, box(0.0), [corners.ravel().tolist()], SIZE) > 0.99
-    assert region_iou(H, box(2.5), [corners], SIZE) == pytest.approx(0.75 / 1.25, abs=0.01)
-    assert region_iou(H, box(100.0), [corners], SIZE) == 0.0  # far out of view
-    assert math.isnan(region_iou(H, box(100.0), [], SIZE))
+    ground = pixels_on_ground(H, SIZE)
+    assert ground.shape == (SIZE[1], SIZE[0], 2)
+    assert region_iou(ground, box(0.0), [corners.ravel().tolist()]) > 0.99
+    assert region_iou(ground, box(2.5), [corners]) == pytest.approx(0.75 / 1.25, abs=0.01)
+    assert region_iou(ground, box(100.0), [corners]) == 0.0  # far out of view
+    assert math.isnan(region_iou(ground, box(100.0), []))
     # a camera that sees the horizon: the rows above it are sky, not ground behind the camera
     level = Camera.look_at([0.0, -60.0, 10.0], [0.0, 40.0, 0.0], 900.0, PP)
-    mask = region_mask(level.homography, lambda X, Y: np.ones_like(X, bool), SIZE)
+    mask = region_mask(pixels_on_ground(level.homography, SIZE),
+                       lambda X, Y: np.ones_like(X, bool))
     horizon = PP[1] - 900.0 * math.tan(math.radians(90.0 - level.tilt_deg))
     rows = np.nonzero(mask.all(axis=1))[0]
     assert not mask[: int(horizon) - 1].any() and abs(rows.min() - horizon) < 1.5
