@@ -28,6 +28,10 @@ def render(
     size: Annotated[str, typer.Option(help="WIDTHxHEIGHT in pixels.")] = "1280x720",
     surface: Annotated[str | None, typer.Option(help="One of the court's surfaces (e.g. clay)."
                                                 )] = None,
+    hard_floor: Annotated[bool, typer.Option(
+        help="Paint an indoor floor's hard cases: two tones of wood, a saturated band, a logo "
+             "across the centre line, another sport's lines, the lights mirrored in the "
+             "floor.")] = False,
 ) -> None:
     """Render a broadcast-like clip with the ground truth of every frame."""
     from ..synth.clip import render_clip
@@ -35,7 +39,7 @@ def render(
     try:
         with console.status(f"rendering {frames} frames of {sport}..."):
             result = render_clip(sport, out, frames=frames, seed=seed, size=_size(size),
-                                 surface=surface)
+                                 surface=surface, hard=hard_floor)
     except (CourtFileError, ValueError, OSError) as exc:
         message = str(exc)  # in the options' names, not render_clip's arguments'
         for argument, option in (("out_path", "--out"), ("frames", "--frames"),

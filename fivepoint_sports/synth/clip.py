@@ -138,7 +138,8 @@ def _write_frames(out: Path, csv_path: Path, renderer: Renderer, path: CameraPat
 def render_clip(sport_or_court: str | Court, out_path: str | Path, frames: int = 100,
                 seed: int = 0, size: tuple[int, int] = (1280, 720), fps: float = 25.0, *,
                 surface: str | None = None, people: bool = True, cuts: bool = True,
-                progress: Callable[[int, int], None] | None = None) -> ClipResult:
+                hard: bool = False, progress: Callable[[int, int], None] | None = None
+                ) -> ClipResult:
     """Render a broadcast-like clip and its ground truth.
 
     Writes ``out_path`` (mp4, codec mp4v), ``<stem>_truth.csv`` (the camera per frame, the
@@ -164,6 +165,8 @@ def render_clip(sport_or_court: str | Court, out_path: str | Path, frames: int =
         One of the court's surfaces (e.g. tennis ``clay``).
     people, cuts : bool
         Draw players and officials; cut to other cameras now and then.
+    hard : bool
+        Paint an indoor floor's hard cases (see :class:`.Renderer`).
     progress : callable, optional
         Called as ``progress(done, total)`` after each frame.
 
@@ -181,7 +184,7 @@ def render_clip(sport_or_court: str | Court, out_path: str | Path, frames: int =
 
     path = broadcast_camera_path(court, int(frames), fps, size, int(seed), cuts)
     crowd = simulate_people(court, path.play, fps, int(seed)) if people else None
-    renderer = get_renderer(court, size, int(seed), surface)
+    renderer = get_renderer(court, size, int(seed), surface, hard)
     setup = time.perf_counter() - t_start
     frames_json = _write_frames(out, csv_path, renderer, path, crowd, fps, size, progress)
     doc = {"source": out.name, "court": court.name, "surface": renderer.surface,

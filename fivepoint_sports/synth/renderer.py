@@ -338,10 +338,14 @@ class Renderer:
         Seed of the textures, venue, crowd, kits, noise and looks.
     surface : str, optional
         One of ``court.surfaces`` (default: the court's first).
+    hard : bool
+        An indoor floor's hard cases: two tones, a saturated band, a logo across the centre,
+        another sport's lines (``textures._hard_floor``) and the lights mirrored in a glossy
+        floor (:meth:`_reflections`).
     """
 
     def __init__(self, court: Court, size: tuple[int, int] = (1280, 720), seed: int = 0,
-                 surface: str | None = None) -> None:
+                 surface: str | None = None, hard: bool = False) -> None:
         size = check_size(size)
         if surface is not None and surface not in court.surfaces:
             raise ValueError(f"`surface` must be one of {', '.join(court.surfaces)} for "
@@ -352,7 +356,9 @@ class Renderer:
         self.sport = court.name.split("_")[0]
         rng = np.random.default_rng([self.seed, 1])
         self.team_colours = [KIT_SHIRTS[i] for i in rng.choice(len(KIT_SHIRTS), 2, False)]
-        self.ground = ground_texture(court, self.venue, self.surface, rng, self.team_colours)
+        self.hard = bool(hard)
+        self.ground = ground_texture(court, self.venue, self.surface, rng, self.team_colours,
+                                     self.hard)
         self.quads = self._venue_quads(rng)
         self.extras = self._extras(rng)
         self.owners = {p: obj.name for obj in court.objects for p in obj.points}
@@ -502,6 +508,8 @@ class Renderer:
         cam = camera
         frame = self.background.copy()
         self._draw_ground(frame, cam)
+        if self.hard:
+            self._reflections(frame, cam)
         people = people if people is not None else People.none()
         self._draw_shadows(frame, cam, people)
         prims = self._venue_prims(cam) + self._object_prims(cam) + self._people_prims(cam, people)
@@ -551,6 +559,26 @@ class Renderer:
                 mask = np.zeros((h, w), np.uint8)
                 fill_polygon(mask, clip_box(sky, w, h, 2), 255, aa=False)
                 cv2.copyTo(self.background, mask, frame)
+
+    def _reflections(self, frame: np.ndarray, cam: Camera) -> None:
+        """A glossy floor mirrors the hall's lights: soft bright streaks running down the image
+        below each light's mirror point (the court's far side, up the frame), on the ground."""
+        w, h = self.size
+        rng = np.random.default_rng([self.seed, 11])
+        far = cam.project(np.array([[x, self.court.half_width + 1.0, 0.0]
+                                    for x in np.linspace(-0.4, 0.4, 5) * self.court.length]))
+        ys, xs = np.mgrid[0:h, 0:w].astype(np.float32)
+        glow = np.zeros((h, w), np.float32)
+        for (u, v), strength in zip(far, rng.uniform(25, 45, len(far))):
+            if not (np.isfinite(u) and np.isfinite(v) and -0.2 * w < u < 1.2 * w and v < h):
+                continue
+            spread = float(rng.uniform(0.02, 0.04)) * w
+            down = np.clip((ys - v) / (0.5 * h), 0.0, None)
+            glow += strength * np.exp(-0.5 * ((xs - u) / spread) ** 2) * np.exp(-down) * (ys > v)
+        Hinv = np.linalg.inv(cam.homography)
+        on_ground = (np.stack([xs, ys, np.ones_like(xs)], -1) @ Hinv[2]) > 0
+        glow *= on_ground
+        frame[:] = np.clip(frame.astype(np.float32) + glow[..., None], 0, 255).astype(np.uint8)
 
     def _draw_shadows(self, frame: np.ndarray, cam: Camera, people: People) -> None:
         """Darken the ground under the people's and posts' shadows (their capsules projected
@@ -1147,14 +1175,15 @@ _RENDERERS: OrderedDict[tuple[Any, ...], Renderer] = OrderedDict()
 
 
 def get_renderer(court: Court, size: tuple[int, int], seed: int = 0,
-                 surface: str | None = None) -> Renderer:
+                 surface: str | None = None, hard: bool = False) -> Renderer:
     """A :class:`Renderer`, reused from a small cache (building one paints the textures)."""
     key = (court.name, str(court.source), tuple(sorted(court.parameters.items())),
-           tuple(size), int(seed), surface)
+           tuple(court.line_colour), repr(court.surfaces), tuple(size), int(seed), surface,
+           bool(hard))
     if key in _RENDERERS:
         _RENDERERS.move_to_end(key)
         return _RENDERERS[key]
-    r = Renderer(court, size, seed, surface)
+    r = Renderer(court, size, seed, surface, hard)
     _RENDERERS[key] = r
     while len(_RENDERERS) > 2:
         _RENDERERS.popitem(last=False)
@@ -1170,7 +1199,8 @@ def render_frame(court: Court | str, camera: Camera, size: tuple[int, int] | Non
                  seed: int = 0, people: People | None | str = "auto", time_s: float = 0.0,
                  blur_px: tuple[float, float] = (0.0, 0.0), effects: bool = True,
                  overlay: bool = True, jpeg_quality: int | None = None,
-                 surface: str | None = None) -> tuple[np.ndarray, FrameTruth]:
+                 surface: str | None = None, hard: bool = False
+                 ) -> tuple[np.ndarray, FrameTruth]:
     """Render one still of ``camera``: the BGR uint8 image and its truth.
 
     Parameters
@@ -1198,6 +1228,8 @@ def render_frame(court: Court | str, camera: Camera, size: tuple[int, int] | Non
         Round-trip the image through JPEG at this quality (1-100), as stills are shipped.
     surface : str, optional
         One of ``court.surfaces``.
+    hard : bool
+        Paint an indoor floor's hard cases (see :class:`Renderer`).
     """
     if isinstance(court, str):
         court = load_court(court)
@@ -1207,7 +1239,7 @@ def render_frame(court: Court | str, camera: Camera, size: tuple[int, int] | Non
     size = check_size(size)
     if jpeg_quality is not None and not 1 <= int(jpeg_quality) <= 100:
         raise ValueError(f"`jpeg_quality` must be between 1 and 100, got {jpeg_quality}")
-    renderer = get_renderer(court, size, seed, surface)
+    renderer = get_renderer(court, size, seed, surface, hard)
     if isinstance(people, str):
         if people != "auto":
             raise ValueError(f"`people` must be a People, None or 'auto', got {people!r}")

@@ -203,9 +203,10 @@ class GroundPaint:
 
 
 def ground_texture(court: Court, venue: Venue, surface: str, rng: np.random.Generator,
-                   team_colours: Sequence[BGR]) -> GroundPaint:
+                   team_colours: Sequence[BGR], hard: bool = False) -> GroundPaint:
     """Paint the ground top-down: surface colours and texture, floor graphics, lines (anti-
-    aliased, at rulebook width, slightly worn), baked lighting; then the mip pyramid.
+    aliased, at rulebook width, slightly worn), baked lighting; then the mip pyramid. ``hard``
+    paints an indoor floor's hard cases too (:func:`_hard_floor`).
 
     Texel (i, j) (level 0) is centred on court point (x0 + i s, y1 - j s): +X right, +Y up.
     """
@@ -214,6 +215,8 @@ def ground_texture(court: Court, venue: Venue, surface: str, rng: np.random.Gene
     look = _LOOKS[style]
     img = _surface_colours(court, surface, style, g)
     _floor_graphics(img, court, style, g.tex, rng, team_colours, g.s)
+    if hard:
+        _hard_floor(img, court, g.tex, rng, g.s)
     fields = _GroundFields(smooth=np.zeros((g.Hl, g.Wl), np.float32),
                            shade=np.ones((g.Hl, g.Wl), np.float32),
                            wear=np.zeros((g.Hl, g.Wl), np.float32),
@@ -515,6 +518,62 @@ def _add_planks(gain: np.ndarray, p: _Planks, g: _GroundGrid, r0: int, r1: int,
     gain -= p.strength * 0.12 * gap
     grain = rng.standard_normal((hh, max(2, g.W // 24))).astype(np.float32)
     gain += p.strength * 0.04 * cv2.resize(grain, (g.W, hh), interpolation=cv2.INTER_LINEAR)
+
+
+#: saturated colours (BGR) of the hard cases' out-of-bounds bands, logos and other sports' lines
+_HARD_PAINTS = ((40, 40, 190), (150, 70, 30), (120, 40, 110), (30, 170, 220), (40, 120, 40),
+                (30, 30, 30))
+
+
+def _hard_floor(img: np.ndarray, court: Court, tex: Callable[[Any], np.ndarray],
+                rng: np.random.Generator, s: float) -> None:
+    """What real indoor floors have and plain renders do not: a second tone of the playing
+    colour over both ends and the centre (two woods, the same hue and light, less chroma), a saturated out-of-bounds band, a large
+    logo across the centre line, and the lines of another sport's smaller court in another
+    colour (a multi-sport hall)."""
+    hl, hw = court.half_length, court.half_width
+    playing = np.array([[-hl, -hw], [hl, -hw], [hl, hw], [-hl, hw]])
+    colours = [np.array(_HARD_PAINTS[i], np.float32)
+               for i in rng.choice(len(_HARD_PAINTS), 3, replace=False)]
+    # the band: 1.5 m of saturated paint around the lines, then the surround as it was
+    band = np.zeros(img.shape[:2], np.uint8)
+    fill_polygon(band, tex(playing * [1 + 1.5 / hl, 1 + 1.5 / hw]), 255)
+    fill_polygon(band, tex(playing), 0)
+    img[band > 0] = colours[0].astype(np.uint8)
+    # the second tone: lighter (or darker) over the ends' thirds and a centre disc
+    inside = np.zeros(img.shape[:2], np.uint8)
+    for sx in (-1.0, 1.0):
+        x0, x1 = sx * 0.55 * hl, sx * hl
+        fill_polygon(inside, tex(np.array([[x0, -0.8 * hw], [x1, -0.8 * hw], [x1, 0.8 * hw],
+                                           [x0, 0.8 * hw]])), 255)
+    ang = np.radians(np.linspace(0, 360, 73))
+    disc = 0.18 * court.width * np.stack([np.cos(ang), np.sin(ang)], 1)
+    fill_polygon(inside, tex(disc * 1.6), 255)
+    # bleached (as the two woods of a real floor: the same hue and light, a third of the chroma)
+    sel = inside > 0
+    part = img[sel].astype(np.float32)
+    grey = part @ np.array([0.114, 0.587, 0.299], np.float32)
+    part = (grey[:, None] + 0.35 * (part - grey[:, None])) * float(rng.uniform(0.95, 1.08))
+    img[sel] = np.clip(part, 0, 255).astype(np.uint8)
+    # the logo: a dark or saturated ellipse across the centre line, lettering on it
+    logo = tex(disc * [1.0, 0.55])
+    fill_polygon(img, logo, tuple(int(c) for c in colours[1]))
+    word = str(rng.choice(_BRANDS))
+    box = np.round(np.concatenate([logo.min(axis=0), logo.max(axis=0)])).astype(int)
+    x0, y0, x1, y1 = box[0] + (box[2] - box[0]) // 6, box[1] + (box[3] - box[1]) // 3, \
+        box[2] - (box[2] - box[0]) // 6, box[3] - (box[3] - box[1]) // 3
+    if x1 - x0 > 8 and y1 - y0 > 4:
+        _text_block(img, word, (x0, y0, x1, y1), (235, 235, 235))
+    # another sport's court: a rectangle of 0.65 x 0.6 of this one, its centre line, 5 cm lines
+    other = playing * [0.65, 0.6]
+    width = max(1, int(round(0.05 / s)))
+    colour = tuple(int(c) for c in colours[2])
+    ends = tex(other)
+    cv2.polylines(img, [np.round(ends * 16).astype(np.int32)], True, colour, width,
+                  cv2.LINE_AA, 4)
+    mid = tex(np.array([[0.0, -0.6 * hw], [0.0, 0.6 * hw]]) + [[0.35 * hl, 0], [0.35 * hl, 0]])
+    cv2.line(img, tuple(np.round(mid[0] * 16).astype(int)), tuple(np.round(mid[1] * 16).astype(
+        int)), colour, width, cv2.LINE_AA, 4)
 
 
 def _floor_graphics(img: np.ndarray, court: Court, style: str, tex: Callable[[Any], np.ndarray],

@@ -6,6 +6,7 @@ import json
 import re
 from pathlib import Path
 
+import cv2
 import numpy as np
 import pytest
 import yaml
@@ -351,3 +352,19 @@ def test_resume_on_an_older_csv_says_which_columns_the_new_rows_lack(tmp_path: P
     assert result.exit_code == 0, result.output
     assert "has no column matched_fraction, time_ms, std_focal_px" in result.output
     assert read_camera_csv(out)[0]["method"] == "five_point"
+
+
+def test_render_paints_a_hard_floor_on_request(tmp_path: Path) -> None:
+    # the same clip with --hard-floor: the same truth, other floor pixels
+    clips = {}
+    for name, extra in (("plain", []), ("hard", ["--hard-floor"])):
+        out = tmp_path / f"{name}.mp4"
+        result = runner.invoke(app, ["render", "basketball", "--out", str(out), "--frames", "2",
+                                     "--size", "320x180", "--seed", "3", *extra])
+        assert result.exit_code == 0, result.output
+        clips[name] = out
+    truth = [out.with_name(out.stem + "_truth.csv").read_text().replace(out.name, "clip")
+             for out in clips.values()]
+    assert truth[0] == truth[1]
+    frames = [cv2.VideoCapture(str(out)).read()[1].astype(float) for out in clips.values()]
+    assert np.abs(frames[0] - frames[1]).mean() > 3.0

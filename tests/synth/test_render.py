@@ -415,3 +415,43 @@ def test_camera_rigs_never_stand_inside_the_stands():
                 lifted += stand_floor(court, venue_for(court), rig.centre[:2]) > 0
         if sport in ("tennis", "badminton"):
             assert lifted  # some of their cameras do stand in the x < 0 stand
+
+
+# ---------------------------------------------------------------------------------------------
+# indoor hard cases
+
+
+def test_a_hard_floor_paints_the_floor_not_the_court():
+    # the same camera and seed on a hard floor: the same truth (the court's lines and points
+    # do not move), other pixels: a saturated band outside the lines, a second tone inside
+    court = load_court("basketball")
+    cam = broadcast_camera_path(court, 1, 25.0, (W, H), seed=6).cameras[0]
+    plain, t_plain = render_frame(court, cam, (W, H), seed=6, people=None)
+    hard, t_hard = render_frame(court, cam, (W, H), seed=6, people=None, hard=True)
+    again, _ = render_frame(court, cam, (W, H), seed=6, people=None, hard=True)
+    assert np.array_equal(hard, again)
+    assert np.allclose(t_plain.uv, t_hard.uv, equal_nan=True)
+    assert t_plain.to_json() == t_hard.to_json()
+    # a point of the band (0.75 m beyond the far sideline) and one of the second tone (the
+    # disc about the centre, beside the logo)
+    band, tone = cam.project(np.array([[-2.0, court.half_width + 0.75, 0.0], [3.5, 0.0, 0.0]]))
+    for u, v in (band, tone):
+        assert 0 <= u < W and 0 <= v < H
+        a = plain[int(v) - 2:int(v) + 3, int(u) - 2:int(u) + 3].astype(float)
+        b = hard[int(v) - 2:int(v) + 3, int(u) - 2:int(u) + 3].astype(float)
+        assert np.abs(a - b).mean() > 10.0
+
+
+def test_renderers_of_other_paints_are_not_shared():
+    # the renderer cache tells courts apart by their colours and the hard floor too
+    from dataclasses import replace
+
+    from fivepoint_sports.synth.renderer import get_renderer
+
+    court = load_court("badminton")
+    white = get_renderer(court, (320, 180), seed=1)
+    dark = get_renderer(replace(court, line_colour=(20, 20, 20)), (320, 180), seed=1)
+    hard = get_renderer(court, (320, 180), seed=1, hard=True)
+    assert white is not dark and white is not hard and dark is not hard
+    assert hard.hard and not white.hard
+    assert get_renderer(court, (320, 180), seed=1, hard=True) is hard
