@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from .pixels import mask_nonzero, smooth_luminance
+from .pixels import BRIGHT_LINES, EITHER_LINES, mask_nonzero, smooth_luminance
 from .ridge import LineEvidence
 from .surface import is_grey, surface_margin
 
@@ -244,7 +244,8 @@ def detect_lines(evidence: LineEvidence, max_lines: int = 24,
 
 
 def painted_lines(lines: list[ImageLine], image: np.ndarray, contrast: float | None = None,
-                  smoothed: np.ndarray | None = None) -> list[ImageLine]:
+                  smoothed: np.ndarray | None = None, polarity: int = BRIGHT_LINES
+                  ) -> list[ImageLine]:
     """The lines brighter than the surface on both sides (on each side, the median over the
     line's pixels of the grey level above the pixels 3, 6 or 9 px away, whichever is highest,
     at least ``contrast``, default :data:`LINE_SIDE_CONTRAST`): a painted line is, the bright
@@ -257,32 +258,69 @@ def painted_lines(lines: list[ImageLine], image: np.ndarray, contrast: float | N
     bright rim passes the test, but its sides differ by several times the rim's contrast (3.4
     for a stadium roof's shadow across WC14's frame 182; the median court line's sides differ
     by 0.1 of its contrast). ``smoothed``: the frame's :func:`.smooth_luminance` when already
-    computed (``LineEvidence.gray``)."""
+    computed, oriented to the lines' ``polarity`` (``LineEvidence.gray``); for
+    :data:`.EITHER_LINES` a line may be brighter or darker on both sides."""
     if image.ndim == 2 or is_grey(image):
         return list(lines)
     contrast = LINE_SIDE_CONTRAST if contrast is None else contrast
     gray = smooth_luminance(image) if smoothed is None else smoothed
+    if polarity != EITHER_LINES:
+        return [ln for ln in lines if _painted(ln, gray, contrast)]
+    lab = cv2.GaussianBlur(cv2.cvtColor(image, cv2.COLOR_BGR2LAB).astype(np.float32), (0, 0), 1.0)
+    return [ln for ln in lines if _painted(ln, gray, contrast)
+            or _painted(ln, np.float32(255.0) - gray, contrast) or _off_the_edge(ln, lab, contrast)]
+
+
+def _off_the_edge(ln: ImageLine, lab: np.ndarray, contrast: float) -> bool:
+    """Whether a line's colour lies ``contrast`` (Lab units, 0-255 scale) or more off the
+    segment between the colours on its two sides (the farthest of those 3, 6 and 9 px away,
+    each a median over the line): across a step edge the colour passes from one side's to the
+    other's, a painted line has its own. A dark line beside a darker band (a boundary line
+    with a coloured out-of-bounds band) is neither brighter nor darker than both its sides,
+    but off the edge between them. Sets the line's ``paint`` (1) when it is."""
+    h, w = lab.shape[:2]
+    p = ln.pixels
+    if not len(p):
+        return False
+
+    def colour(q: np.ndarray) -> np.ndarray:
+        q = np.clip(np.rint(q).astype(int), 0, [w - 1, h - 1])
+        return np.median(lab[q[:, 1], q[:, 0]], axis=0)
+
+    centre = colour(p)
+    sides = [max((colour(p + sign * reach * ln.normal) for reach in (3.0, 6.0, 9.0)),
+                 key=lambda c: float(np.linalg.norm(c - centre))) for sign in (1.0, -1.0)]
+    a, b = sides
+    ab = b - a
+    t = float(np.clip((centre - a) @ ab / max(float(ab @ ab), 1e-9), 0.0, 1.0))
+    if float(np.linalg.norm(centre - (a + t * ab))) < contrast:
+        return False
+    ln.paint = 1.0
+    return True
+
+
+def _painted(ln: ImageLine, gray: np.ndarray, contrast: float) -> bool:
+    """:func:`painted_lines`' test of one line on (oriented) smoothed grey levels; sets the
+    line's ``paint`` when it passes."""
     h, w = gray.shape
-    kept = []
-    for ln in lines:
-        p = ln.pixels
-        if not len(p):
-            continue
-        centre = gray[p[:, 1].astype(int), p[:, 0].astype(int)]
-        sides, surface = [], []
-        for sign in (1.0, -1.0):
-            above = []
-            for reach in (3.0, 6.0, 9.0):
-                q = np.clip(np.rint(p + sign * reach * ln.normal).astype(int), 0, [w - 1, h - 1])
-                beside = gray[q[:, 1], q[:, 0]]
-                above.append(float(np.median(centre - beside)))
-            sides.append(max(above))
-            surface.append(float(np.median(beside)))  # 9 px away
-        if min(sides) >= contrast:
-            step = abs(surface[0] - surface[1])
-            ln.paint = min(1.0, min(sides) / step) if step > 0 else 1.0
-            kept.append(ln)
-    return kept
+    p = ln.pixels
+    if not len(p):
+        return False
+    centre = gray[p[:, 1].astype(int), p[:, 0].astype(int)]
+    sides, surface = [], []
+    for sign in (1.0, -1.0):
+        above = []
+        for reach in (3.0, 6.0, 9.0):
+            q = np.clip(np.rint(p + sign * reach * ln.normal).astype(int), 0, [w - 1, h - 1])
+            beside = gray[q[:, 1], q[:, 0]]
+            above.append(float(np.median(centre - beside)))
+        sides.append(max(above))
+        surface.append(float(np.median(beside)))  # 9 px away
+    if min(sides) < contrast:
+        return False
+    step = abs(surface[0] - surface[1])
+    ln.paint = min(1.0, min(sides) / step) if step > 0 else 1.0
+    return True
 
 
 def lines_on_surface(lines: list[ImageLine], evidence: LineEvidence,

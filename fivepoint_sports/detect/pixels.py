@@ -29,6 +29,29 @@ def to_gray(image: np.ndarray) -> np.ndarray:
     return cv2.cvtColor(image, cv2.COLOR_BGR2GRAY).astype(np.float32)
 
 
+#: ``polarity`` of painted lines: brighter than the surface (white on wood, grass or clay),
+#: darker (dark lines on a light floor), or either (a floor of light and dark woods, each with
+#: lines of the other's tone)
+BRIGHT_LINES, DARK_LINES, EITHER_LINES = 1, -1, 0
+
+
+def oriented_gray(image: np.ndarray, polarity: int = BRIGHT_LINES) -> np.ndarray:
+    """:func:`to_gray`, turned over for :data:`DARK_LINES` (:func:`oriented`)."""
+    return oriented(to_gray(image), polarity)
+
+
+def oriented(gray: np.ndarray, polarity: int) -> np.ndarray:
+    """float32 grey levels as they are for :data:`BRIGHT_LINES` (and :data:`EITHER_LINES`),
+    turned over (``255 - gray``, a new array) for :data:`DARK_LINES`: the line detectors look
+    for bright ridges, so dark lines are found as the bright ridges of the turned frame."""
+    if polarity == DARK_LINES:
+        return np.float32(255.0) - gray
+    if polarity not in (BRIGHT_LINES, EITHER_LINES):
+        raise ValueError(f"`polarity` must be {BRIGHT_LINES}, {DARK_LINES} or {EITHER_LINES}, "
+                         f"got {polarity!r}")
+    return gray
+
+
 def smooth_luminance(image: np.ndarray, gray: np.ndarray | None = None) -> np.ndarray:
     """The frame's float32 luminance (``gray``, when already computed) smoothed at sigma 1 px:
     what :func:`.painted_lines` and the matching's two-sided test compare a line with."""

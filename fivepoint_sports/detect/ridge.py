@@ -4,6 +4,10 @@ sides, so its Hessian has one strongly negative eigenvalue (across the line) and
 broadcast images, restricted to the playing surface (:mod:`.surface`) and thinned by non-maximum
 suppression across the ridge: :class:`LineEvidence`.
 
+Dark lines on a light floor (some indoor courts) are the bright ridges of the frame turned over
+(``polarity``, :func:`line_polarities`: the court model's line colour against its surfaces'
+says which to look for first).
+
 Reference: Steger, "An unbiased detector of curvilinear structures", PAMI 1998.
 """
 
@@ -16,7 +20,14 @@ import cv2
 import numpy as np
 
 from ..courts.model import Court
-from .pixels import mask_nonzero, smooth_luminance, to_gray
+from .pixels import (
+    BRIGHT_LINES,
+    DARK_LINES,
+    EITHER_LINES,
+    mask_nonzero,
+    oriented_gray,
+    smooth_luminance,
+)
 from .surface import is_grey, surface_mask
 
 #: Gaussian scales (px) of the ridge detector: lines from ~2 to ~10 px wide
@@ -34,6 +45,13 @@ SLOPE_WEIGHT = 0.0
 #: side only: measured on WorldCup 2014 (35 frames) and VNL (60), completeness fell from 32/35
 #: and 60/60 to 28/35 and 54/60, so it is off by default (None)
 SIDE_CONTRAST: float | None = None
+#: looking for lines of either polarity, a ridge pixel within this many pixels of an opposite
+#: ridge this many times stronger is a flank of a line of the other polarity (a dark line's
+#: light flanks, two light lines 2-4 px either side of it), not a line. Not for one polarity:
+#: a white line beside a dark painted key has a stronger dark ridge at the key's edge (on the
+#: Israeli basketball frames the rule lost 7 right fits there at 1.5, 3 at 3.0)
+FLANK_PX = 4
+FLANK_RATIO = 1.5
 #: ridges this close to the image border are the border's, not the court's
 BORDER_PX = 6
 
@@ -47,7 +65,8 @@ class LineEvidence:
     nearest line pixel; ``normal``: (H, W, 2) float32 unit normal across the ridge at the
     candidate line pixels, zero elsewhere (:func:`ridge_strength` gives it everywhere);
     ``gray``: (H, W) float32 smoothed grey levels of a colour frame, for the two-sided test of
-    the matching (``register.matching.match_samples``), None for a grey frame.
+    the matching (``register.matching.match_samples``), None for a grey frame and for lines of
+    either polarity; both turned over for dark lines (``polarity``, :data:`.DARK_LINES`).
     """
 
     ridge: np.ndarray
@@ -56,10 +75,25 @@ class LineEvidence:
     distance: np.ndarray
     normal: np.ndarray
     gray: np.ndarray | None = None
+    polarity: int = BRIGHT_LINES
 
     @property
     def shape(self) -> tuple[int, int]:
         return self.ridge.shape  # type: ignore[return-value]
+
+
+@dataclass
+class Ridge:
+    """A frame's ridges at :data:`RIDGE_SCALES` (of its grey levels oriented to a polarity,
+    :func:`.oriented_gray`): the strength of its bright and of its dark ridges (H, W) float32,
+    the index of the scale that gave each (uint8), and the Hessian (gxx, gyy, gxy) at every
+    scale, for normals where they are needed."""
+
+    bright: np.ndarray
+    dark: np.ndarray
+    which: np.ndarray
+    which_dark: np.ndarray
+    hessians: list[tuple[np.ndarray, ...]]
 
 
 def ridge_strength(gray: np.ndarray, scales: tuple[float, ...] = RIDGE_SCALES,
@@ -74,7 +108,8 @@ def ridge_strength(gray: np.ndarray, scales: tuple[float, ...] = RIDGE_SCALES,
     :data:`SLOPE_WEIGHT`) is subtracted, which favours the symmetric profile of a line, flat at
     its centre (Steger 1998).
     """
-    best, which, hessians = _ridge(gray, scales, slope_weight)
+    ridge = _ridge(gray, scales, slope_weight)
+    best, which, hessians = ridge.bright, ridge.which, ridge.hessians
     picked = [np.choose(which, [h[i] for h in hessians]) for i in range(3)]
     normal = np.stack(_minor_axis(*picked), axis=-1)
     if not with_scale:
@@ -82,13 +117,15 @@ def ridge_strength(gray: np.ndarray, scales: tuple[float, ...] = RIDGE_SCALES,
     return best, normal, np.asarray(scales, np.float32)[which]
 
 
-def _ridge(gray: np.ndarray, scales: tuple[float, ...], slope_weight: float | None
-           ) -> tuple[np.ndarray, np.ndarray, list[tuple[np.ndarray, ...]]]:
-    """The ridge strength (see :func:`ridge_strength`), the index of the scale that gave it
-    (uint8) and the Hessian (gxx, gyy, gxy) at every scale, for normals where they are needed."""
+def _ridge(gray: np.ndarray, scales: tuple[float, ...], slope_weight: float | None) -> Ridge:
+    """The bright-ridge strength (see :func:`ridge_strength`) and the dark one (the same
+    measure of ``-gray``, from the same Hessians, without the slope term), each with the index
+    of the scale that gave it, and the Hessians."""
     slope_weight = SLOPE_WEIGHT if slope_weight is None else slope_weight
     best = np.zeros(gray.shape, np.float32)
+    opposite = np.zeros(gray.shape, np.float32)
     which = np.zeros(gray.shape, np.uint8)
+    which_dark = np.zeros(gray.shape, np.uint8)
     hessians = []
     for i, s in enumerate(scales):
         g = cv2.GaussianBlur(gray, (0, 0), s)
@@ -102,8 +139,12 @@ def _ridge(gray: np.ndarray, scales: tuple[float, ...], slope_weight: float | No
         half_diff *= 0.5
         root = cv2.magnitude(half_diff, gxy)
         root *= 2.0
-        strength = np.add(gxx, gyy)
-        np.negative(strength, out=strength)
+        trace = np.add(gxx, gyy)
+        dark = np.minimum(trace, root)  # the same measure of the turned image
+        dark *= np.float32(s * s)
+        which_dark[dark > opposite] = i
+        np.maximum(opposite, dark, out=opposite)
+        strength = np.negative(trace)
         np.minimum(strength, root, out=strength)
         np.maximum(strength, 0.0, out=strength)
         strength *= np.float32(s * s)
@@ -117,20 +158,43 @@ def _ridge(gray: np.ndarray, scales: tuple[float, ...], slope_weight: float | No
             continue
         which[strength > best] = i
         np.maximum(best, strength, out=best)
-    return best, which, hessians
+    return Ridge(best, opposite, which, which_dark, hessians)
 
 
-def frame_ridge(image: np.ndarray) -> tuple:
-    """The ridge of a frame at :data:`RIDGE_SCALES` as :func:`line_evidence` uses it (strength,
-    scale index, Hessians): the same whatever surface the line pixels are taken on."""
-    return _ridge(to_gray(image), RIDGE_SCALES, None)
+def frame_ridge(image: np.ndarray, polarity: int = BRIGHT_LINES) -> Ridge:
+    """The ridges of a frame at :data:`RIDGE_SCALES` as :func:`line_evidence` uses them, for
+    lines of that ``polarity``: the same whatever surface the line pixels are taken on."""
+    return _ridge(oriented_gray(image, polarity), RIDGE_SCALES, None)
+
+
+def _luminance(rgb: tuple[float, float, float]) -> float:
+    """Rec. 601 luminance of an RGB colour (what ``cv2.COLOR_BGR2GRAY`` gives)."""
+    return 0.299 * rgb[0] + 0.587 * rgb[1] + 0.114 * rgb[2]
+
+
+def line_polarities(court: Court | None) -> tuple[int, int]:
+    """The line polarities to look for, in order: first the one the court model says (its
+    ``line_colour`` lighter or darker than its surfaces' playing colours, on average), then
+    either (a floor painted otherwise than the model's: dark lines on a light grey floor for a
+    court whose rules say white, or light and dark woods with lines of the other's tone)."""
+    if court is None or not court.surfaces:
+        return BRIGHT_LINES, EITHER_LINES
+    surface = np.mean([_luminance(s.playing) for s in court.surfaces.values()])
+    if _luminance(court.line_colour) >= surface:
+        return BRIGHT_LINES, EITHER_LINES
+    return DARK_LINES, EITHER_LINES
 
 
 def _normals_at(which: np.ndarray, hessians: list[tuple[np.ndarray, ...]], ys: np.ndarray,
-                xs: np.ndarray, shape: tuple[int, int]) -> np.ndarray:
-    """(H, W, 2) ridge normals at the pixels (ys, xs), zero elsewhere."""
+                xs: np.ndarray, shape: tuple[int, int], dark: np.ndarray | None = None
+                ) -> np.ndarray:
+    """(H, W, 2) ridge normals at the pixels (ys, xs), zero elsewhere; across a dark ridge
+    (the minor axis of the turned Hessian) where the mask ``dark`` says."""
     k = which[ys, xs]
     picked = [np.choose(k, [h[i][ys, xs] for h in hessians]) for i in range(3)]
+    if dark is not None:
+        sign = np.where(dark[ys, xs], -1.0, 1.0).astype(np.float32)
+        picked = [p * sign for p in picked]
     normal = np.zeros(shape + (2,), np.float32)
     normal[ys, xs] = np.stack(_minor_axis(*picked), axis=-1)
     return normal
@@ -188,16 +252,24 @@ def _non_max_suppression(strength: np.ndarray, normal: np.ndarray, ys: np.ndarra
 
 def line_evidence(image: np.ndarray, court: Court | None = None,
                   side_contrast: float | None = None, surface_rank: int = 0,
-                  ridge: tuple | None = None) -> LineEvidence:
+                  ridge: tuple | None = None, polarity: int = BRIGHT_LINES) -> LineEvidence:
     """Line pixels of a frame: ridge strength, thinned line pixels within the playing surface
     (:func:`.surface_mask` of ``surface_rank``), their distance transform and normals (at
-    candidate pixels only). ``side_contrast`` (default :data:`SIDE_CONTRAST`) turns on the
+    candidate pixels only), for lines of that ``polarity`` (:data:`.BRIGHT_LINES`,
+    :data:`.DARK_LINES` or :data:`.EITHER_LINES`: each pixel's stronger ridge, no two-sided
+    tests). Ridge pixels beside a stronger ridge of the other polarity are its flanks
+    (:data:`FLANK_RATIO`), not lines. ``side_contrast`` (default :data:`SIDE_CONTRAST`) turns on the
     two-sided test of :func:`darker_on_both_sides`; ``ridge``: the frame's :func:`frame_ridge`
-    when already computed (for another surface)."""
+    of that polarity when already computed (for another surface)."""
     side_contrast = SIDE_CONTRAST if side_contrast is None else side_contrast
-    gray = to_gray(image)
+    gray = oriented_gray(image, polarity)
     field_mask = surface_mask(image, court, surface_rank)
-    strength, which, hessians = ridge or frame_ridge(image)
+    ridge = ridge or frame_ridge(image, polarity)
+    strength, which, dark = ridge.bright, ridge.which, None
+    if polarity == EITHER_LINES:  # each pixel's line is of the polarity whose ridge is stronger
+        dark = ridge.dark > ridge.bright
+        strength = np.maximum(ridge.bright, ridge.dark)
+        which = np.where(dark, ridge.which_dark, ridge.which)
     inside = strength[field_mask][::7]  # a robust spread needs no more than a sample
     if inside.size:
         med = float(np.median(inside))
@@ -206,12 +278,19 @@ def line_evidence(image: np.ndarray, court: Court | None = None,
     else:
         threshold = math.inf
     candidates = (strength > threshold) & field_mask
+    if dark is not None:
+        # with both polarities, a dark line's two light flanks are bright ridges beside its
+        # own, stronger dark one (and a light line's dark flanks dark ridges): not lines
+        near = cv2.getStructuringElement(cv2.MORPH_RECT, (2 * FLANK_PX + 1,) * 2)
+        beside = np.where(dark, cv2.dilate(ridge.bright, near), cv2.dilate(ridge.dark, near))
+        candidates &= strength * FLANK_RATIO >= beside
     # normals only where a line pixel may be: computing them everywhere costs more than the ridge
     ys, xs = mask_nonzero(candidates)
-    normal = _normals_at(which, hessians, ys, xs, gray.shape)
+    normal = _normals_at(which, ridge.hessians, ys, xs, gray.shape, dark)
     pixels = _non_max_suppression(strength, normal, ys, xs)
-    # a grey frame's lines can be as faint as its shade's edges (VNL): no two-sided test there
-    colour = not (image.ndim == 2 or is_grey(image))
+    # a grey frame's lines can be as faint as its shade's edges (VNL): no two-sided test there,
+    # nor where lines may be of either polarity
+    colour = not (image.ndim == 2 or is_grey(image)) and polarity != EITHER_LINES
     smooth = smooth_luminance(image, gray) if colour or side_contrast is not None else None
     if side_contrast is not None:
         ys, xs = mask_nonzero(pixels)
@@ -223,4 +302,4 @@ def line_evidence(image: np.ndarray, court: Court | None = None,
     pixels[:, :b] = pixels[:, -b:] = False
     distance = cv2.distanceTransform((~pixels).astype(np.uint8), cv2.DIST_L2, 3)
     return LineEvidence(strength, pixels, field_mask, distance, normal,
-                        smooth if colour else None)
+                        smooth if colour else None, polarity)

@@ -40,6 +40,17 @@ SHADE_HUE_SHIFT_DEG = 15.0
 #: a further peak of the surface-colour histogram (``surface_mask(rank=...)``) must reach this
 #: share of the highest
 SURFACE_PEAK_SHARE = 0.1
+#: the surface grows into the large regions of smooth pixels within this (a, b) distance of
+#: its colour (hysteresis, from :data:`SURFACE_CHROMA`) and this of its lightness (L, 0-255)
+#: in the frame's lower half
+GROW_CHROMA = 24.0
+GROW_LIGHT = 20.0
+#: a grey surface (chroma under this: a grey floor, 6 on the EuroLeague's Partizan frames; the
+#: palest grass seen, WC14's frame 172, has 12, and the rule moved its frame 161 onto a wrong
+#: camera) has its textured pixels within this (L, 0-255) of its lightness, as a grey frame's
+#: (:data:`GREY_BAND_END`) are within 24 grey levels of its luminance
+GREY_CHROMA = 8.0
+GREY_LIGHT = 24.0
 #: a grey frame's surface luminance is taken above this fraction of the frame's height: from a
 #: high camera the crowd below the court is as large as the court and as smooth (it is dark)
 GREY_BAND_END = 0.85
@@ -53,76 +64,128 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
     The dominant colour is the peak of the (a, b) chroma histogram of the smooth pixels of the
     lower two thirds of the frame, or of their luminance for a grey frame (without the bottom
     band, see :data:`GREY_BAND_END`); pixels of its hue in shade or sun count too
-    (:data:`SHADE_HUE_DEG`, turned towards blue in shade by :data:`SHADE_HUE_SHIFT_DEG`); the
-    court's surface colours are not needed. ``rank`` 1, 2,
-    ... takes the histogram's next peaks instead (the next most common surfaces, e.g. the court
-    when a hall floor in front of the camera outnumbers it). The mask is empty when there is no
-    such peak (:data:`SURFACE_PEAK_SHARE`) or no large region of its colour.
+    (:data:`SHADE_HUE_DEG`, turned towards blue in shade by :data:`SHADE_HUE_SHIFT_DEG`).
+    ``rank`` 1, 2, ... takes the histogram's next peaks instead (the next most common surfaces,
+    e.g. the court when a hall floor in front of the camera outnumbers it). The mask is empty
+    when there is no such peak (:data:`SURFACE_PEAK_SHARE`) or no large region of its colour.
+
+    A floor of two tones of one colour (two woods, a lighter painted area) is one surface: the
+    region grows by hysteresis into the smooth pixels of nearly its colour (:func:`_grown`);
+    painted keys and circles of other colours lie inside the hull.
     """
     h, w = image.shape[:2]
     full_h, full_w = h, w
     image = cv2.resize(image, (w // 4, h // 4), interpolation=cv2.INTER_AREA)
-    h, w = image.shape[:2]
     gray = to_gray(image)
     smooth = _smooth(gray)
     if image.ndim == 2 or is_grey(image):
-        band = slice(h // 3, int(GREY_BAND_END * h))
-        lower = _smooth_part(gray[band].ravel(), smooth[band].ravel())
-        hist = np.bincount(np.clip(lower, 0, 255).astype(np.int64) // 8, minlength=32)
-        peak = _histogram_peak(hist.astype(np.float32)[None, :], rank, 3)
-        if peak is None:
-            return np.zeros((full_h, full_w), bool)
-        close = np.abs(gray - (peak[1] + 0.5) * 8) < 24
+        region = _grey_region(gray, smooth, rank)
     else:
         lab = cv2.cvtColor(image, cv2.COLOR_BGR2LAB)
-        ab = lab[..., 1:].astype(np.int64) // 4
-        lower = _smooth_part(ab[h // 3:].reshape(-1, 2), smooth[h // 3:].ravel())
-        hist = np.bincount(lower[:, 0] * 64 + lower[:, 1], minlength=64 * 64).reshape(64, 64)
-        hist = cv2.GaussianBlur(hist.astype(np.float32), (5, 5), 1.0)
+        hist = _chroma_histogram(lab, smooth)
         peak = _histogram_peak(hist, rank, 5)
-        if peak is None:
-            return np.zeros((full_h, full_w), bool)
-        ia, ib = peak
-        da = lab[..., 1].astype(np.float32) - (ia * 4 + 2)
-        db = lab[..., 2].astype(np.float32) - (ib * 4 + 2)
-        close = da * da + db * db < SURFACE_CHROMA**2
-        # in shade (or sun) a surface's chroma goes with its light, its hue turns a little
-        pa, pb = ia * 4 + 2 - 128.0, ib * 4 + 2 - 128.0
-        peak_chroma = math.hypot(pa, pb)
-        if peak_chroma >= SHADE_MIN_CHROMA:
-            a = lab[..., 1].astype(np.float32) - 128.0
-            b = lab[..., 2].astype(np.float32) - 128.0
-            along = (a * pa + b * pb) / peak_chroma  # chroma along the surface's hue
-            # across it, towards the side of blue (-b) from the surface's hue
-            to_blue = (b * pa - a * pb) / peak_chroma * (1.0 if pa <= 0 else -1.0)
-            ratio = np.maximum(along, 1e-3) / peak_chroma
-            turn = np.degrees(np.arctan2(to_blue, along)) + SHADE_HUE_SHIFT_DEG * np.log(ratio)
-            close |= ((ratio >= SHADE_MIN_RATIO) & (ratio <= 1.0 / SHADE_MIN_RATIO)
-                      & (np.abs(turn) <= SHADE_HUE_DEG) & smooth)
+        region = None if peak is None else _large_parts(_chroma_region(lab, smooth, peak))
+        if region is not None and region.any():
+            region = _grown(region, lab, smooth, peak)
+    mask = np.zeros((full_h, full_w), np.uint8)
+    if region is None or not region.any():
+        return mask.astype(bool)
+    filled, first, last = _row_ends(region)
+    rows = np.flatnonzero(filled)  # the region's hull is that of each row's two ends
+    pts = np.column_stack([np.concatenate([first[rows], last[rows]]),
+                           np.concatenate([rows, rows])]) * 4 + 2
+    hull = cv2.convexHull(pts.astype(np.int32))
+    cv2.fillConvexPoly(mask, hull, 1)
+    return grown_convex(mask, surface_margin((full_h, full_w)))
+
+
+def _grey_region(gray: np.ndarray, smooth: np.ndarray, rank: int) -> np.ndarray | None:
+    """The large parts of a grey (quarter-size) frame's ``rank``-th luminance peak."""
+    h = gray.shape[0]
+    band = slice(h // 3, int(GREY_BAND_END * h))
+    lower = _smooth_part(gray[band].ravel(), smooth[band].ravel())
+    hist = np.bincount(np.clip(lower, 0, 255).astype(np.int64) // 8, minlength=32)
+    peak = _histogram_peak(hist.astype(np.float32)[None, :], rank, 3)
+    if peak is None:
+        return None
+    return _large_parts(np.abs(gray - (peak[1] + 0.5) * 8) < 24)
+
+
+def _chroma_histogram(lab: np.ndarray, smooth: np.ndarray) -> np.ndarray:
+    """(64, 64) smoothed histogram of the (a, b) chroma, 4 units a bin, of the smooth pixels of
+    the lower two thirds of a (quarter-size) frame."""
+    h = lab.shape[0]
+    ab = lab[..., 1:].astype(np.int64) // 4
+    lower = _smooth_part(ab[h // 3:].reshape(-1, 2), smooth[h // 3:].ravel())
+    hist = np.bincount(lower[:, 0] * 64 + lower[:, 1], minlength=64 * 64).reshape(64, 64)
+    return cv2.GaussianBlur(hist.astype(np.float32), (5, 5), 1.0)
+
+
+def _chroma_region(lab: np.ndarray, smooth: np.ndarray, peak: tuple[int, int]) -> np.ndarray:
+    """The pixels of a histogram peak's colour (within :data:`SURFACE_CHROMA`), and the smooth
+    ones of its hue in shade or sun."""
+    ia, ib = peak
+    da = lab[..., 1].astype(np.float32) - (ia * 4 + 2)
+    db = lab[..., 2].astype(np.float32) - (ib * 4 + 2)
+    close = da * da + db * db < SURFACE_CHROMA**2
+    # in shade (or sun) a surface's chroma goes with its light, its hue turns a little
+    pa, pb = ia * 4 + 2 - 128.0, ib * 4 + 2 - 128.0
+    peak_chroma = math.hypot(pa, pb)
+    if peak_chroma < GREY_CHROMA:
+        # a grey floor: a crowd's dark and white clothes are as grey; they are not smooth, and
+        # their light tells them from the floor (a smooth pixel of its colour is floor in any
+        # light: shade, mowing stripes)
+        light = lab[..., 0].astype(np.float32)
+        core = close & smooth
+        if core.any():
+            close &= smooth | (np.abs(light - float(np.median(light[core]))) < GREY_LIGHT)
+    if peak_chroma >= SHADE_MIN_CHROMA:
+        a = lab[..., 1].astype(np.float32) - 128.0
+        b = lab[..., 2].astype(np.float32) - 128.0
+        along = (a * pa + b * pb) / peak_chroma  # chroma along the surface's hue
+        # across it, towards the side of blue (-b) from the surface's hue
+        to_blue = (b * pa - a * pb) / peak_chroma * (1.0 if pa <= 0 else -1.0)
+        ratio = np.maximum(along, 1e-3) / peak_chroma
+        turn = np.degrees(np.arctan2(to_blue, along)) + SHADE_HUE_SHIFT_DEG * np.log(ratio)
+        close |= ((ratio >= SHADE_MIN_RATIO) & (ratio <= 1.0 / SHADE_MIN_RATIO)
+                  & (np.abs(turn) <= SHADE_HUE_DEG) & smooth)
+    return close
+
+
+def _large_parts(close: np.ndarray, lower_only: bool = False) -> np.ndarray:
+    """A colour's pixels, closed over lines and players, opened, and kept in its large regions:
+    the largest, and others comparable in size in the lower half (stands or boards of the same
+    colour sit above the field); with ``lower_only``, those of them in the lower half only."""
     small = close.astype(np.uint8)
     small = cv2.morphologyEx(small, cv2.MORPH_CLOSE,
                              cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (7, 7)))
     small = cv2.morphologyEx(small, cv2.MORPH_OPEN,
                              cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5)))
     n, labels, stats, _ = cv2.connectedComponentsWithStats(small)
-    # the surface is the largest region of its colour; others count only if comparable in size
-    # and in the lower half (stands or boards of the same colour sit above the field)
     areas = stats[1:, cv2.CC_STAT_AREA] if n > 1 else np.zeros(0, int)
     biggest = int(areas.max()) if len(areas) else 0
     lower = stats[1:, cv2.CC_STAT_TOP] + stats[1:, cv2.CC_STAT_HEIGHT] / 2 >= small.shape[0] / 2
     keep = [i + 1 for i, a in enumerate(areas)
-            if a >= 0.03 * small.size and (a == biggest or (a >= 0.3 * biggest and lower[i]))]
-    h, w = full_h, full_w
-    mask = np.zeros((h, w), np.uint8)
-    if not keep:
-        return mask.astype(bool)
-    filled, first, last = _row_ends(np.isin(labels, keep))
-    rows = np.flatnonzero(filled)  # the region's hull is that of each row's two ends
-    pts = np.column_stack([np.concatenate([first[rows], last[rows]]),
-                           np.concatenate([rows, rows])]) * 4 + 2
-    hull = cv2.convexHull(pts.astype(np.int32))
-    cv2.fillConvexPoly(mask, hull, 1)
-    return grown_convex(mask, surface_margin((h, w)))
+            if a >= 0.03 * small.size and (a == biggest or (a >= 0.3 * biggest and lower[i]))
+            and (lower[i] or not lower_only)]
+    return np.isin(labels, keep) if keep else np.zeros(small.shape, bool)
+
+
+def _grown(region: np.ndarray, lab: np.ndarray, smooth: np.ndarray, peak: tuple[int, int]
+           ) -> np.ndarray:
+    """The dominant colour's ``region`` (quarter-size bool) grown by hysteresis: the large
+    regions (:func:`_large_parts`) of smooth pixels within :data:`GROW_CHROMA` of its colour
+    and :data:`GROW_LIGHT` of its lightness, each centred in the frame's lower half, join it, as
+    the other tone of a floor of two woods or a bleached painted area of the same wood does
+    (players and painted lines between them part them from the region). Shade, darker, is the
+    shade rule's (:data:`SHADE_HUE_DEG`)."""
+    ia, ib = peak
+    da = lab[..., 1].astype(np.float32) - (ia * 4 + 2)
+    db = lab[..., 2].astype(np.float32) - (ib * 4 + 2)
+    light = lab[..., 0].astype(np.float32)
+    dl = light - float(np.median(light[region]))
+    near = (da * da + db * db < GROW_CHROMA**2) & (np.abs(dl) <= GROW_LIGHT) & smooth & ~region
+    return region | _large_parts(near, lower_only=True)
 
 
 def surface_margin(shape: tuple[int, ...]) -> int:

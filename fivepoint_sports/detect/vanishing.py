@@ -30,7 +30,7 @@ def court_families(lines: list[ImageLine], evidence: LineEvidence, image: np.nda
     direction (:func:`group_by_direction`) at the frame's diagonal."""
     h, w = image.shape[:2]
     painted = painted_lines(lines_on_surface(lines, evidence, image), image,
-                            smoothed=evidence.gray)
+                            smoothed=evidence.gray, polarity=evidence.polarity)
     return group_by_direction(painted, image_diagonal=math.hypot(h, w))
 
 

@@ -3,7 +3,8 @@ off-plane reference point, and Chen's five-point solve over all the points found
 
 ``calibrate_image`` runs, in order: line pixels and lines (:mod:`fivepoint_sports.detect`) on
 the playing surface of the frame's most common colour (when that gives no court, of the next
-colours), the court model's registration and its sub-pixel refinement against the line pixels
+colours; and when none does, all again for lines of the other polarity: dark lines on a light
+floor where the court model says white, :func:`.line_polarities`), the court model's registration and its sub-pixel refinement against the line pixels
 (:mod:`fivepoint_sports.register`; when no surface fits, the first is looked at again:
 :data:`MAX_LOOKS`), the keypoints the image confirms, the off-plane points measured where the
 ground calibration predicts them (:mod:`fivepoint_sports.detect.references`), and, when one is
@@ -24,7 +25,7 @@ from ..courts.model import Court
 from ..detect.ellipses import ImageEllipse, detect_ellipses
 from ..detect.lines import LOOKS, ImageLine, detect_lines
 from ..detect.references import fit_features, measure_reference_points, smoothed_gray
-from ..detect.ridge import LineEvidence, frame_ridge, line_evidence
+from ..detect.ridge import LineEvidence, frame_ridge, line_evidence, line_polarities
 from ..detect.vanishing import court_families
 from ..errors import DegenerateConfigurationError
 from ..register.matching import LineMatches, match_samples, ridge_floor
@@ -135,9 +136,25 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
 
 def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLines | None,
                find_reference: bool, keep_debug: bool) -> FrameResult:
+    """The frame's lines looked for with the polarity the court says first (bright lines on a
+    darker floor for the bundled courts), then, when they give no court, with the other
+    (:func:`.line_polarities`)."""
     model = model or model_lines(court)
-    ridge = frame_ridge(image)  # the same for every surface
-    first_evidence = line_evidence(image, court, ridge=ridge)
+    failed = []
+    for polarity in line_polarities(court):
+        fit = _calibrate_polarity(image, court, pp, model, find_reference, keep_debug, polarity)
+        if fit.ok:
+            return fit
+        failed.append(fit)
+    return failed[0]  # why the court's own polarity failed is what a failed frame reports
+
+
+def _calibrate_polarity(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLines,
+                        find_reference: bool, keep_debug: bool, polarity: int) -> FrameResult:
+    """:func:`_calibrate` with lines of one ``polarity``: the surfaces in turn, then the
+    other looks."""
+    ridge = frame_ridge(image, polarity)  # the same for every surface
+    first_evidence = line_evidence(image, court, ridge=ridge, polarity=polarity)
     first_lines = detect_lines(first_evidence)
     result = _calibrate_surface(image, first_evidence, court, pp, model, find_reference,
                                 keep_debug, lines=first_lines)
@@ -146,7 +163,8 @@ def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLine
         # camera): the next ones, and the fit that the image confirms best
         fits = []
         for rank in range(1, SURFACE_CANDIDATES):
-            evidence = line_evidence(image, court, surface_rank=rank, ridge=ridge)
+            evidence = line_evidence(image, court, surface_rank=rank, ridge=ridge,
+                                     polarity=polarity)
             if not evidence.field.any():
                 break  # no further surface colour
             fit = _calibrate_surface(image, evidence, court, pp, model, find_reference,
@@ -229,7 +247,8 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
     if keep_debug:
         debug["matches"] = matches
     return done(FrameResult("ok", camera, method, keypoints, refs, residual_rms(camera, matches),
-                            fraction, std=line_fit_std(camera, matches)))
+                            fraction, std=line_fit_std(camera, matches),
+                            line_polarity=evidence.polarity))
 
 
 def _registered(evidence: LineEvidence, families: tuple[list[ImageLine], list[ImageLine]],

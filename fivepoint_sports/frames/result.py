@@ -26,7 +26,9 @@ class FrameResult:
     ground and off-plane points found (pixels); ``reproj_rms_px`` the RMS distance of the
     matched line samples (and points) to the image evidence; ``std`` the standard deviations
     of the camera from the line samples (:func:`.line_fit_std`: ``focal_px``, ``cam_x`` ..
-    ``cam_z`` in m, ``pan_deg``, ``tilt_deg``, ``roll_deg``), empty when they cannot fix it.
+    ``cam_z`` in m, ``pan_deg``, ``tilt_deg``, ``roll_deg``), empty when they cannot fix it;
+    ``line_polarity`` whether the lines were found brighter (1) or darker (-1) than the floor
+    (``detect.pixels.BRIGHT_LINES`` / ``DARK_LINES``: what tracking looks for next).
     """
 
     status: str
@@ -39,6 +41,7 @@ class FrameResult:
     time_s: float = 0.0
     debug: dict[str, Any] = field(default_factory=dict, repr=False)
     std: dict[str, float] = field(default_factory=dict)
+    line_polarity: int = 1
 
     @property
     def ok(self) -> bool:

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..camera import Camera
 from ..courts.model import Court
-from ..detect.pixels import to_gray
+from ..detect.pixels import BRIGHT_LINES, EITHER_LINES, oriented, to_gray
 from ..errors import DegenerateConfigurationError
 from ..register.matching import LineMatches, across, profile_peaks, project_samples
 from ..register.model import ModelLines, model_lines
@@ -58,14 +58,17 @@ def is_cut(previous: np.ndarray | None, current: np.ndarray) -> bool:
 
 
 def match_profiles(camera: Camera, gray: np.ndarray, model: ModelLines, search_px: float,
-                   ) -> LineMatches:
+                   either: bool = False) -> LineMatches:
     """Model samples projected with ``camera``, each matched to the brightest thin ridge along
     its normal within ``search_px``: the grey profile's response ``g(o) - (g(o - 3) + g(o + 3))
-    / 2``, so that no full-frame detector is needed."""
+    / 2`` (its magnitude, for lines of ``either`` polarity), so that no full-frame detector is
+    needed."""
     inner = int(math.ceil(search_px))
     idx, uv, normal = project_samples(camera, model, gray.shape, inner + 3)
     prof = across(gray, uv, normal, inner + 3)
     response = prof[:, 3:-3] - 0.5 * (prof[:, :-6] + prof[:, 6:])  # offsets -inner..inner
+    if either:
+        response = np.abs(response)
     offset, peak, interior = profile_peaks(response)
     ok = interior & (peak >= MIN_PROFILE_CONTRAST)
     found = uv + offset[:, None] * normal
@@ -74,11 +77,13 @@ def match_profiles(camera: Camera, gray: np.ndarray, model: ModelLines, search_p
 
 
 def track_frame(camera: Camera, gray: np.ndarray, model: ModelLines,
-                fixed_centre: np.ndarray | None = None) -> tuple[Camera, LineMatches]:
-    """The camera of this frame from the previous one: match, refine, narrow the search."""
-    matches = match_profiles(camera, gray, model, TRACK_SCHEDULE[0])
+                fixed_centre: np.ndarray | None = None, either: bool = False
+                ) -> tuple[Camera, LineMatches]:
+    """The camera of this frame from the previous one: match, refine, narrow the search (lines
+    of ``either`` polarity: :func:`match_profiles`)."""
+    matches = match_profiles(camera, gray, model, TRACK_SCHEDULE[0], either)
     for search in TRACK_SCHEDULE:
-        matches = match_profiles(camera, gray, model, search)
+        matches = match_profiles(camera, gray, model, search, either)
         if len(matches.world) < 12:
             break
         start = camera if fixed_centre is None else Camera(
@@ -86,7 +91,7 @@ def track_frame(camera: Camera, gray: np.ndarray, model: ModelLines,
         camera = refine_point_to_line(start, matches.world, matches.image, matches.normals,
                                       huber_px=1.5, max_iterations=6,
                                       fix_centre=fixed_centre is not None)
-    return camera, match_profiles(camera, gray, model, TRACK_SCHEDULE[-1])
+    return camera, match_profiles(camera, gray, model, TRACK_SCHEDULE[-1], either)
 
 
 @dataclass
@@ -109,6 +114,7 @@ class Tracker:
     _fixed: np.ndarray | None = field(default=None, repr=False)
     _since_check: int = field(default=0, repr=False)
     _pp: np.ndarray | None = field(default=None, repr=False)  # at the working size
+    _polarity: int = field(default=BRIGHT_LINES, repr=False)  # of the shot's lines
 
     def __post_init__(self) -> None:
         self.model = self.model or model_lines(self.court)
@@ -126,6 +132,7 @@ class Tracker:
             self._reset()
         result = None
         if self._camera is not None:
+            gray = oriented(gray, self._polarity)  # the lines as the cold fit found them
             result = self._track(gray, image.shape[1], image.shape[0])
             self._since_check += 1
             if result is not None and self._since_check >= RECHECK_EVERY:
@@ -144,6 +151,7 @@ class Tracker:
         if result.ok:
             self._camera = result.camera
             self._centres = [result.camera.centre]
+            self._polarity = result.line_polarity
         return result
 
     def _recheck(self, image: np.ndarray, tracked: FrameResult) -> FrameResult:
@@ -154,6 +162,7 @@ class Tracker:
         if cold.ok and cold.matched_fraction > tracked.matched_fraction + 0.1:
             self._reset()
             self._camera, self._centres = cold.camera, [cold.camera.centre]
+            self._polarity = cold.line_polarity
             return cold
         return tracked
 
@@ -162,7 +171,8 @@ class Tracker:
 
     def _track(self, gray: np.ndarray, w: int, h: int) -> FrameResult | None:
         try:
-            cam, matches = track_frame(self._camera, gray, self.model, self._fixed)
+            cam, matches = track_frame(self._camera, gray, self.model, self._fixed,
+                                       self._polarity == EITHER_LINES)
         except (DegenerateConfigurationError, ValueError, np.linalg.LinAlgError, cv2.error):
             return None
         fraction = len(matches.world) / max(matches.in_view, 1)
@@ -183,4 +193,4 @@ class Tracker:
         # a fixed centre is itself an estimate: the error bars are those of the frame's own
         # fit, the centre free
         return FrameResult("ok", cam, method, keypoints, {}, rms, fraction,
-                           std=line_fit_std(cam, matches))
+                           std=line_fit_std(cam, matches), line_polarity=self._polarity)

@@ -22,8 +22,21 @@ from fivepoint_sports.detect.lines import (
     lines_on_surface,
     painted_lines,
 )
-from fivepoint_sports.detect.pixels import mask_nonzero
-from fivepoint_sports.detect.ridge import line_evidence, ridge_strength
+from fivepoint_sports import load_court
+from fivepoint_sports.detect.pixels import (
+    BRIGHT_LINES,
+    DARK_LINES,
+    EITHER_LINES,
+    mask_nonzero,
+    oriented,
+    oriented_gray,
+)
+from fivepoint_sports.detect.ridge import (
+    LineEvidence,
+    line_evidence,
+    line_polarities,
+    ridge_strength,
+)
 from fivepoint_sports.detect.surface import grown_convex, surface_margin, surface_mask
 from fivepoint_sports.detect.vanishing import group_by_direction
 
@@ -524,3 +537,118 @@ def test_mask_nonzero_is_np_nonzero(kind: str) -> None:
     for got, want in zip(mask_nonzero(mask), np.nonzero(mask), strict=True):
         assert got.dtype == want.dtype
         np.testing.assert_array_equal(got, want)
+
+
+def test_dark_lines_are_the_ridges_of_the_turned_frame() -> None:
+    # a dark 4 px line on a light grey floor: looking for dark lines finds it on its centre;
+    # looking for bright ones finds only its light flanks, a line's half width or more off it
+    rng = np.random.default_rng(3)
+    img = np.full((480, 640, 3), (200, 200, 204), np.float32) + rng.normal(0, 2.0, (480, 640, 3))
+    img[:96] = (60, 50, 40)
+    p, q = np.array([40.0, 420.0]), np.array([600.0, 160.0])
+    cv2.line(img, (40, 420), (600, 160), (45, 45, 50), 4, cv2.LINE_AA)
+    img = np.clip(img, 0, 255).astype(np.uint8)
+    normal = np.array([q[1] - p[1], p[0] - q[0]]) / np.linalg.norm(q - p)
+
+    def offsets(evidence: LineEvidence) -> np.ndarray:  # of its pixels near the drawn line
+        ys, xs = np.nonzero(evidence.pixels[150:430, 60:580])
+        d = np.abs((np.column_stack([xs + 60, ys + 150]) - p) @ normal)
+        return d[d < 8]
+
+    dark = line_evidence(img, polarity=DARK_LINES)
+    assert dark.polarity == DARK_LINES
+    assert len(offsets(dark)) > 400 and np.median(offsets(dark)) < 1.0
+    bright = offsets(line_evidence(img, polarity=BRIGHT_LINES))
+    assert len(bright) == 0 or np.median(bright) > 2.0
+    lines = detect_lines(dark)
+    assert lines and abs(abs(float(lines[0].normal @ normal)) - 1) < 1e-4
+
+
+def test_line_polarities_follow_the_court_model() -> None:
+    court = load_court("basketball")
+    assert line_polarities(court) == (BRIGHT_LINES, EITHER_LINES)
+    painted = replace(court, line_colour=(30, 30, 30))
+    assert line_polarities(painted) == (DARK_LINES, EITHER_LINES)
+    with pytest.raises(ValueError, match="polarity"):
+        oriented_gray(np.zeros((8, 8), np.uint8), 2)
+    gray = np.arange(6, dtype=np.float32).reshape(2, 3)
+    assert np.array_equal(oriented(gray, DARK_LINES), 255 - gray)
+    assert oriented(gray, BRIGHT_LINES) is gray
+
+
+def _lab_image(regions: list[tuple[slice, slice, tuple[float, float, float]]], h: int = 480,
+               w: int = 640, noise: float = 0.6) -> np.ndarray:
+    """A BGR frame painted from Lab colours (L 0-100, a, b) region by region."""
+    lab = np.zeros((h, w, 3), np.float32)
+    for rows, cols, colour in regions:
+        lab[rows, cols] = colour
+    lab += np.random.default_rng(1).normal(0, noise, lab.shape)
+    lab8 = np.clip(lab * [255 / 100, 1, 1] + [0, 128, 128], 0, 255).astype(np.uint8)
+    return cv2.cvtColor(lab8, cv2.COLOR_LAB2BGR)
+
+
+def test_a_floor_of_two_woods_is_one_surface() -> None:
+    # a floor of two tones of wood (the same light and hue, a third of the chroma on the
+    # right), parted by a player: both are the surface
+    img = _lab_image([(slice(0, 96), slice(None), (30.0, 0.0, 0.0)),
+                      (slice(96, None), slice(0, 320), (75.0, 3.0, 25.0)),
+                      (slice(96, None), slice(320, None), (76.0, -1.0, 9.0)),
+                      (slice(150, 480), slice(300, 340), (20.0, 10.0, -10.0))])
+    mask = surface_mask(img)
+    assert mask[200:460, 20:280].mean() > 0.98
+    assert mask[200:460, 360:620].mean() > 0.98
+    # the shade rule's darker tones are not this rule's (test_shade_turns_towards_blue)
+
+
+def test_a_grey_floor_is_told_from_a_grey_crowd_by_its_light() -> None:
+    # a light grey floor below coloured boards, a crowd of dark clothes (as grey) along its
+    # front: the crowd is not the floor, though its chroma is the floor's
+    rng = np.random.default_rng(2)
+    crowd = np.where(rng.random((13, 80)) < 0.5, 20.0, 45.0)
+    crowd = np.repeat(np.repeat(crowd, 8, axis=0), 8, axis=1)[:100, :640]
+    img = _lab_image([(slice(0, 96), slice(None), (45.0, 30.0, -45.0)),
+                      (slice(96, 380), slice(None), (80.0, 0.0, -1.0))])
+    lab = cv2.cvtColor(img, cv2.COLOR_BGR2LAB).astype(np.float32)
+    lab[380:, :, 0] = crowd * 255 / 100
+    img = cv2.cvtColor(lab.astype(np.uint8), cv2.COLOR_LAB2BGR)
+    mask = surface_mask(img)
+    assert mask[120:360].mean() > 0.98
+    assert mask[420:].mean() < 0.05
+
+
+def test_lines_of_either_polarity_are_found_on_their_centres() -> None:
+    # a dark line on a light wood and a light line on a darker one, in one frame: looking for
+    # lines of either polarity finds both on their centres, not the flanks of the dark one
+    img = _lab_image([(slice(0, 96), slice(None), (30.0, 10.0, 10.0)),
+                      (slice(96, None), slice(0, 320), (80.0, 3.0, 20.0)),
+                      (slice(96, None), slice(320, None), (55.0, 6.0, 28.0))])
+    cv2.line(img, (160, 130), (160, 470), (40, 40, 40), 4, cv2.LINE_AA)
+    cv2.line(img, (480, 130), (480, 470), (245, 245, 245), 4, cv2.LINE_AA)
+    ev = line_evidence(img, polarity=EITHER_LINES)
+    assert ev.polarity == EITHER_LINES and ev.gray is None
+    for x in (160, 480):
+        cols = np.nonzero(ev.pixels[200:400, x - 8:x + 9])[1] + x - 8
+        assert len(cols) > 150 and np.all(np.abs(cols - x) <= 1)
+    # the two lines, and the step between the woods, which is no painted line of either kind
+    lines = detect_lines(ev)
+    xs = [round(float(ln.midpoint[0])) for ln in lines]
+    assert 160 in xs and 480 in xs
+    painted = painted_lines(lines, img, polarity=EITHER_LINES)
+    assert sorted(round(float(ln.midpoint[0])) for ln in painted) == [160, 480]
+
+
+def test_a_dark_line_beside_a_darker_band_is_painted() -> None:
+    # a boundary line, dark grey, between a light grey floor and a dark blue band: neither
+    # brighter nor darker than both sides, but off the edge between them in colour; the bare
+    # edge of the band is no line
+    img = _lab_image([(slice(None), slice(0, 320), (80.0, 0.0, 0.0)),
+                      (slice(None), slice(320, None), (22.0, 8.0, -35.0))])
+    with_line = img.copy()
+    cv2.line(with_line, (316, 0), (316, 479), (60, 60, 60), 5, cv2.LINE_AA)
+    line = _line((316.0, 20.0), (316.0, 460.0), 400)
+    line.pixels = np.column_stack([np.full(200, 316.0), np.linspace(40, 440, 200)])
+    edge = _line((320.0, 20.0), (320.0, 460.0), 400)
+    edge.pixels = np.column_stack([np.full(200, 319.5), np.linspace(40, 440, 200)])
+    assert painted_lines([line], with_line, polarity=EITHER_LINES) == [line]
+    assert painted_lines([line], with_line) == []  # not brighter than both sides
+    assert painted_lines([edge], img, polarity=EITHER_LINES) == []

@@ -3,12 +3,17 @@ seeds, camera paths and zooms: the renderer's truth says how close it comes."""
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from conftest import rotation_error_deg
 
 from fivepoint_sports import load_court
+from fivepoint_sports.courts.model import Court, Surface
+from fivepoint_sports.detect.pixels import DARK_LINES, EITHER_LINES
 from fivepoint_sports.frames.cold import calibrate_image
+from fivepoint_sports.frames.tracking import Tracker
 from fivepoint_sports.synth.camera_paths import broadcast_camera_path
 from fivepoint_sports.synth.people import simulate_people
 from fivepoint_sports.synth.renderer import get_renderer, render_frame
@@ -76,3 +81,60 @@ def test_court_half_in_shade() -> None:
     assert abs(result.camera.focal_px / truth.focal_px - 1) < 0.01
     assert np.linalg.norm(result.camera.centre - truth.centre) < 0.01 * np.linalg.norm(
         truth.centre)
+
+
+def _dark_lined(sport: str) -> Court:
+    """The sport's court painted otherwise than its rules say: dark lines on a light grey floor
+    (as some arenas are)."""
+    return replace(load_court(sport), line_colour=(40, 40, 48),
+                   surfaces={"grey": Surface("grey", (196, 198, 204), (130, 140, 160))})
+
+
+@pytest.mark.parametrize(("sport", "seed", "frame"), [("basketball", 6, 60), ("badminton", 7, 30)])
+def test_dark_lines_on_a_light_floor(sport: str, seed: int, frame: int) -> None:
+    # found first with the model that says so (dark lines), and with the bundled court (white
+    # lines) too: its bright lines give no court there, lines of either polarity do
+    painted = _dark_lined(sport)
+    path = broadcast_camera_path(painted, frame + 1, seed=seed, cuts=False)
+    truth = path.cameras[frame]
+    image, _ = render_frame(painted, truth, (1280, 720), seed=seed, time_s=frame / path.fps)
+    for court, polarity in ((painted, DARK_LINES), (load_court(sport), EITHER_LINES)):
+        result = calibrate_image(image, court)
+        assert result.ok, result.status
+        assert result.line_polarity == polarity
+        assert abs(result.camera.focal_px / truth.focal_px - 1) < 0.02
+        assert rotation_error_deg(result.camera.R, truth.R) < 0.3
+
+
+def test_dark_lines_are_tracked() -> None:
+    # the tracker looks for the lines as the cold fit found them: dark
+    court = _dark_lined("basketball")
+    path = broadcast_camera_path(court, 8, seed=6, cuts=False)
+    renderer = get_renderer(court, (1280, 720), seed=6)
+    tracker = Tracker(court)
+    methods = []
+    for i, truth in enumerate(path.cameras):
+        image, _ = renderer.render(truth, None, i / path.fps, frame_index=i)
+        result = tracker.step(image)
+        assert result.ok, (i, result.status)
+        assert result.line_polarity == DARK_LINES
+        assert abs(result.camera.focal_px / truth.focal_px - 1) < 0.02
+        methods.append(result.method)
+    assert methods[0] in ("homography", "five_point")
+    assert set(methods[1:]) <= {"tracked", "tracked_fixed"}
+
+
+@pytest.mark.parametrize(("sport", "seed", "frame"), [("basketball", 2016, 12),
+                                                     ("volleyball", 6, 60)])
+def test_hard_indoor_floor(sport: str, seed: int, frame: int) -> None:
+    # two tones of wood, a saturated band, a logo across the centre, another sport's lines in
+    # another colour, the lights in a glossy floor: the court's own lines still give the camera
+    court = load_court(sport)
+    path = broadcast_camera_path(court, frame + 1, seed=seed, cuts=False)
+    truth = path.cameras[frame]
+    image, _ = render_frame(court, truth, (1280, 720), seed=seed, time_s=frame / path.fps,
+                            hard=True)
+    result = calibrate_image(image, court)
+    assert result.ok, result.status
+    assert abs(result.camera.focal_px / truth.focal_px - 1) < 0.02
+    assert rotation_error_deg(result.camera.R, truth.R) < 0.3
