@@ -33,6 +33,10 @@ What it measures (one table; every figure printed beside its target)
   median px), reprojection error (our camera projecting every visible truth point, median px),
   focal (median relative), position (median m) and rotation (median deg) errors against the true
   camera.
+* **Hard floors**: the same for the indoor sports rendered with the hard cases of real indoor
+  floors (``render_clip(hard=True)``: two tones of wood, a saturated out-of-bounds band, a logo
+  across the centre line, another sport's lines in another colour, the lights mirrored in the
+  floor); ``--skip hard-floors`` leaves them out.
 * **Stability** on WC14: the same frames re-encoded (JPEG quality 95), with Gaussian noise of
   one grey level, and 3 % brighter (:data:`PERTURBATIONS`): IoU_part mean (failures 0) and the
   number of frames whose IoU_part moved by more than 0.05. No viewer sees these changes; a
@@ -130,6 +134,7 @@ from fivepoint_sports.solve.from_points import camera_from_homography  # noqa: E
 REPO = Path(__file__).resolve().parents[1]
 DATA = REPO / ".." / "shared" / "data"
 SPORTS = ("soccer", "tennis", "volleyball", "badminton", "basketball")
+INDOOR_SPORTS = ("volleyball", "badminton", "basketball")
 RENDER_SIZE = (1280, 720)
 RENDER_SEED = 2016
 #: derived WC14 cameras used as a focal / position check
@@ -644,10 +649,12 @@ def run_gasby(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome]
 
 
 def _call_render(render_clip: Callable[..., Any], sport: str, path: Path, frames: int,
-                 seed: int, size: tuple[int, int]) -> None:
+                 seed: int, size: tuple[int, int], hard: bool = False) -> None:
     """``render_clip`` with whichever of the usual keyword names it takes."""
     params = inspect.signature(render_clip).parameters
-    kwargs: dict[str, Any] = {}
+    kwargs: dict[str, Any] = {"hard": True} if hard else {}
+    if hard and "hard" not in params:
+        raise TypeError("this render_clip paints no hard floors")
     for names, value in ((("frames", "n_frames", "num_frames"), frames), (("seed",), seed),
                          (("size", "image_size", "resolution"), size)):
         for n in names:
@@ -659,18 +666,20 @@ def _call_render(render_clip: Callable[..., Any], sport: str, path: Path, frames
 
 def run_renders(calib: Calibrator, n_frames: int, limit: int | None, tmp: Path,
                 log: Callable[[FrameOutcome], None], seeds: tuple[int, ...] = (RENDER_SEED,),
+                sports: tuple[str, ...] = SPORTS, hard: bool = False,
                 ) -> tuple[dict[str, list[FrameOutcome]], dict[str, str]]:
-    """Render one clip per sport and seed and calibrate every frame.  Returns outcomes per
-    sport (all seeds pooled) and a note per sport that could not be done."""
+    """Render one clip per sport and seed and calibrate every frame (``hard``: on the indoor
+    floors' hard cases, ``render_clip(hard=True)``).  Returns outcomes per sport (all seeds
+    pooled) and a note per sport that could not be done."""
     from fivepoint_sports.synth.clip import render_clip
 
     outs: dict[str, list[FrameOutcome]] = {}
     notes: dict[str, str] = {}
     frames = min(n_frames, limit) if limit else n_frames
-    for sport, seed in itertools.product(SPORTS, seeds):
-        path = tmp / f"{sport}_{seed}.mp4"
+    for sport, seed in itertools.product(sports, seeds):
+        path = tmp / f"{sport}_{seed}{'_hard' if hard else ''}.mp4"
         try:
-            _call_render(render_clip, sport, path, frames, seed, RENDER_SIZE)
+            _call_render(render_clip, sport, path, frames, seed, RENDER_SIZE, hard)
             rows = read_camera_csv(path.with_name(f"{path.stem}_truth.csv"))
             truth_json = json.loads(path.with_name(f"{path.stem}_truth.json").read_text())
             court = load_court(sport)
@@ -693,6 +702,8 @@ def run_renders(calib: Calibrator, n_frames: int, limit: int | None, tmp: Path,
                           camera=cam, camera_checked=cam is not None, points=pts,
                           points_m={n: court.keypoints[n] for n in pts})
             out = calibrate(calib, image if ok else None, court, truth)
+            if hard:
+                out.dataset = f"{sport}_hard"
 
             def score(out: FrameOutcome = out, truth: Truth = truth) -> None:
                 if out.ok:
@@ -989,8 +1000,8 @@ def gasby_rows(name: str, outs: list[FrameOutcome]) -> list[Row]:
     return rows
 
 
-def render_rows(sport: str, outs: list[FrameOutcome]) -> list[Row]:
-    name = f"render {sport}"
+def render_rows(sport: str, outs: list[FrameOutcome], name: str | None = None) -> list[Row]:
+    name = name or f"render {sport}"
     rows = [completeness_row(name, outs, TARGETS["render_complete"])]
     kp = summarise(e for o in outs if o.ok for e in o.kp_errors)
     rep_all = [e for o in outs if o.ok for e in o.reproj_errors]
@@ -1071,7 +1082,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="self-test noise seed")
     parser.add_argument("--skip", nargs="*", default=[],
                         choices=["wc14", "wc14-stability", "wc14-resolution", "vnl",
-                                 "tennis", "dfl", "gasby", "renders"],
+                                 "tennis", "dfl", "gasby", "renders", "hard-floors"],
                         help="sections to leave out")
     parser.add_argument("--render-seeds", type=int, nargs="+", default=[RENDER_SEED],
                         help=f"render seeds, each a clip per sport, pooled (default "
@@ -1192,6 +1203,23 @@ def main(argv: list[str] | None = None) -> int:
                 notes.append(f"renders: {n_frames} frames per sport and seed, seeds {seeds}, "
                              f"{RENDER_SIZE[0]} x {RENDER_SIZE[1]}, rendered into a temporary "
                              "folder (per-frame times are of calibrate_image alone)")
+        if "hard-floors" not in args.skip:
+            n_frames = 10 if args.quick else 20
+            t0 = time.perf_counter()
+            with tempfile.TemporaryDirectory(prefix="fivepoint_hard_") as tmp:
+                per_sport, render_notes = run_renders(calib, n_frames, args.limit, Path(tmp),
+                                                      csv_out, tuple(args.render_seeds),
+                                                      INDOOR_SPORTS, hard=True)
+            timings["hard floors"] = time.perf_counter() - t0
+            for sport in INDOOR_SPORTS:
+                name = f"render {sport}, hard floor"
+                if sport in render_notes:
+                    rows.append(Row(name, "skipped", render_notes[sport]))
+                if per_sport.get(sport):
+                    rows += render_rows(sport, per_sport[sport], name)
+            notes.append("hard floors: the indoor renders with two tones of wood, a saturated "
+                         "out-of-bounds band, a logo across the centre line, another sport's "
+                         "lines and the lights mirrored in the floor (render_clip(hard=True))")
     finally:
         csv_out.close()
     elapsed = time.perf_counter() - t_start

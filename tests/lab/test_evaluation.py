@@ -296,7 +296,7 @@ def _benchmark_module():
 def test_benchmark_skips_cleanly_without_data(tmp_path, monkeypatch, capsys):
     bench = _benchmark_module()
     monkeypatch.setattr(bench, "DATA", tmp_path / "no_such_folder")
-    assert bench.main(["--self-test", "exact", "--skip", "renders"]) == 0
+    assert bench.main(["--self-test", "exact", "--skip", "renders", "hard-floors"]) == 0
     captured = capsys.readouterr()
     assert "not found: WC14, VNL, tennis, Bundesliga and basketball sections skipped" in (
         captured.err + captured.out)
@@ -306,7 +306,7 @@ def test_benchmark_skips_cleanly_without_data(tmp_path, monkeypatch, capsys):
                     reason="../shared/data/wc14 not present")
 def test_benchmark_self_test_on_real_data(tmp_path, capsys):
     bench = _benchmark_module()
-    assert bench.main(["--self-test", "exact", "--limit", "3", "--skip", "renders",
+    assert bench.main(["--self-test", "exact", "--limit", "3", "--skip", "renders", "hard-floors",
                        "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "HARNESS SELF-TEST" in out
