@@ -30,6 +30,7 @@ from ..detect.vanishing import court_families
 from ..errors import DegenerateConfigurationError
 from ..register.matching import LineMatches, match_samples, ridge_floor
 from ..register.model import ModelLines, circle_chords, model_lines
+from ..register.scoring import surface_agreement
 from ..register.search import Registration, canonical_camera, register_court
 from ..solve.covariance import line_sample_variance
 from ..solve.from_points import calibrate_points
@@ -51,6 +52,13 @@ SURFACE_CANDIDATES = 4
 MIN_MATCHED_FRACTION = 0.55
 #: and at least this many did
 MIN_MATCHED = 40
+#: and the court it draws (inside its boundary lines) covers at least this share of the playing
+#: surface found: a camera that lays the whole court on a few lines of one side (the far
+#: sideline, a rail) explains little of the floor. On the real sets' right fits the share is
+#: 0.22 or more (tennis, whose surface is the court's surround; WC14 0.69, Bundesliga 0.65,
+#: VNL 0.52, basketball 0.44); the basketball frames' three wrong fits had 0.05-0.08, one of
+#: Bundesliga's nine 0.03 (its others, 0.67-0.93, are not told so)
+MIN_COURT_COVERAGE = 0.15
 #: line detections tried before a frame is given up: when no surface fits with the first, the
 #: most common surface is looked at again with the pixel grid scanned in another order
 #: (:data:`detect.lines.LOOKS`; the detector's random draw can lose a court line among clutter).
@@ -255,7 +263,8 @@ def _registered(evidence: LineEvidence, families: tuple[list[ImageLine], list[Im
                 court: Court, pp: np.ndarray, model: ModelLines, ellipses: list[ImageEllipse],
                 gray: np.ndarray) -> tuple[Registration | None, float]:
     """The best registration (:func:`.register_court`, then :func:`_confirmed_by_objects`) and
-    its matched fraction; None if it matches too little of the court in view."""
+    its matched fraction; None if it matches too little of the court in view or its court
+    covers too little of the playing surface (:data:`MIN_COURT_COVERAGE`)."""
     candidates = register_court(evidence, families, court, pp, model, ellipses=ellipses)
     if not candidates:
         return None, 0.0
@@ -263,6 +272,10 @@ def _registered(evidence: LineEvidence, families: tuple[list[ImageLine], list[Im
     matched = len(reg.matches.world)
     fraction = matched / max(reg.matches.in_view, 1)
     if matched < MIN_MATCHED or fraction < MIN_MATCHED_FRACTION:
+        return None, fraction
+    coverage = surface_agreement(reg.camera.homography[None], evidence, court, grid=18,
+                                 margin=0.0)[0]
+    if coverage < MIN_COURT_COVERAGE:
         return None, fraction
     return reg, fraction
 

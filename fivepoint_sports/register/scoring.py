@@ -30,9 +30,9 @@ AGREEMENT_MARGIN = 0.6
 
 
 def surface_agreement(Hs: np.ndarray, evidence: LineEvidence, court: Court,
-                      grid: int = 9) -> np.ndarray:
-    """Fraction of the playing-surface mask (on a coarse grid of image points) that each
-    homography maps onto the court or its surroundings (a quarter of the court's size around
+                      grid: int = 9, margin: float = AGREEMENT_MARGIN) -> np.ndarray:
+    """Fraction of the playing-surface mask (on a coarse grid of image points, ``grid`` rows)
+    that each homography maps onto the court or its surroundings (``margin`` court sizes around
     it): a hypothesis that squeezes the court into a corner of the surface scores low."""
     h, w = evidence.shape
     gu, gv = np.meshgrid(np.linspace(0, w - 1, grid * w // max(h, 1)), np.linspace(0, h - 1, grid))
@@ -41,8 +41,8 @@ def surface_agreement(Hs: np.ndarray, evidence: LineEvidence, court: Court,
     pts = pts[on_field]
     if not len(pts):
         return np.ones(len(Hs))
-    margin = AGREEMENT_MARGIN * max(court.length, court.width)
-    half = np.array([court.length / 2 + margin, court.width / 2 + margin])
+    margin_m = margin * max(court.length, court.width)
+    half = np.array([court.length / 2 + margin_m, court.width / 2 + margin_m])
     ph = np.column_stack([pts, np.ones(len(pts))])
     with np.errstate(all="ignore"):
         # the rows of every inverse times the grid: one matrix product, (K, 3, S)

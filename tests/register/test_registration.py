@@ -12,7 +12,7 @@ from fivepoint_sports.courts.model import Court
 from fivepoint_sports.detect.ellipses import ImageEllipse
 from fivepoint_sports.detect.lines import ImageLine
 from fivepoint_sports.detect.ridge import LineEvidence, line_evidence
-from fivepoint_sports.frames.cold import calibrate_image
+from fivepoint_sports.frames.cold import MIN_COURT_COVERAGE, calibrate_image
 from fivepoint_sports.register.hypotheses import circle_hypotheses, plausible
 from fivepoint_sports.register.matching import (
     REFINE_SCHEDULE,
@@ -22,7 +22,12 @@ from fivepoint_sports.register.matching import (
     ridge_floor,
 )
 from fivepoint_sports.register.model import coarse_model, model_lines
-from fivepoint_sports.register.scoring import agreed, score_hypotheses, unexplained_support
+from fivepoint_sports.register.scoring import (
+    agreed,
+    score_hypotheses,
+    surface_agreement,
+    unexplained_support,
+)
 
 
 def _image_line(camera: Camera, a: tuple[float, float], b: tuple[float, float]) -> ImageLine:
@@ -269,3 +274,16 @@ def test_a_hypothesis_on_a_faint_touchline_is_not_dragged_to_a_dotted_trim(monke
     assert result.ok and abs(result.camera.focal_px / truth.focal_px - 1) < 0.005
     monkeypatch.setattr(registration, "NARROW_SCHEDULE", ())  # every start from the widest
     assert focal_error() > 0.2
+
+
+def test_the_court_s_coverage_of_the_surface_tells_a_squeezed_court() -> None:
+    # the true camera's pitch covers most of the surface the frame shows; a camera whose pitch
+    # lies on a strip of it (the whole court on a few far lines) covers little
+    # (frames.cold.MIN_COURT_COVERAGE refuses such a fit)
+    court, truth, evidence = _soccer_view()
+    far = Camera.look_at([3.0, -400.0, 19.0], [24.0, 2.0, 0.0], 1300.0, [640.0, 360.0], -0.6)
+    Hs = np.stack([truth.homography, far.homography])
+    tight = surface_agreement(Hs, evidence, court, grid=18, margin=0.0)
+    assert tight[0] > 0.6 and tight[1] < MIN_COURT_COVERAGE
+    loose = surface_agreement(Hs, evidence, court, grid=18)
+    assert np.all(loose >= tight)
