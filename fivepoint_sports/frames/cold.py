@@ -145,12 +145,13 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
 def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLines | None,
                find_reference: bool, keep_debug: bool) -> FrameResult:
     """The frame's lines looked for with the polarity the court says first (bright lines on a
-    darker floor for the bundled courts), then, when they give no court, with the other
-    (:func:`.line_polarities`)."""
+    darker floor for the bundled courts), then, when they give no court, lines of either
+    polarity (:func:`.line_polarities`) on the most common surface colour only."""
     model = model or model_lines(court)
     failed = []
-    for polarity in line_polarities(court):
-        fit = _calibrate_polarity(image, court, pp, model, find_reference, keep_debug, polarity)
+    for k, polarity in enumerate(line_polarities(court)):
+        fit = _calibrate_polarity(image, court, pp, model, find_reference, keep_debug, polarity,
+                                  SURFACE_CANDIDATES if k == 0 else 1)
         if fit.ok:
             return fit
         failed.append(fit)
@@ -158,9 +159,10 @@ def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLine
 
 
 def _calibrate_polarity(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLines,
-                        find_reference: bool, keep_debug: bool, polarity: int) -> FrameResult:
-    """:func:`_calibrate` with lines of one ``polarity``: the surfaces in turn, then the
-    other looks."""
+                        find_reference: bool, keep_debug: bool, polarity: int,
+                        surfaces: int = SURFACE_CANDIDATES) -> FrameResult:
+    """:func:`_calibrate` with lines of one ``polarity``: the first ``surfaces`` surface
+    colours in turn, then the other looks."""
     ridge = frame_ridge(image, polarity)  # the same for every surface
     first_evidence = line_evidence(image, court, ridge=ridge, polarity=polarity)
     first_lines = detect_lines(first_evidence)
@@ -170,7 +172,7 @@ def _calibrate_polarity(image: np.ndarray, court: Court, pp: np.ndarray, model: 
         # the most common smooth colour need not be the court's (a hall floor in front of a side
         # camera): the next ones, and the fit that the image confirms best
         fits = []
-        for rank in range(1, SURFACE_CANDIDATES):
+        for rank in range(1, surfaces):
             evidence = line_evidence(image, court, surface_rank=rank, ridge=ridge,
                                      polarity=polarity)
             if not evidence.field.any():
