@@ -3,8 +3,9 @@ off-plane reference point, and Chen's five-point solve over all the points found
 
 ``calibrate_image`` runs, in order: line pixels and lines (:mod:`fivepoint_sports.detect`) on
 the playing surface of the frame's most common colour (when that gives no court, of the next
-colours; and when none does, all again for lines of the other polarity: dark lines on a light
-floor where the court model says white, :func:`.line_polarities`), the court model's registration and its sub-pixel refinement against the line pixels
+colours; and when none does, the most common again for lines of either polarity: dark lines
+on a light floor where the court model says white, :func:`.line_polarities`), the court
+model's registration and its sub-pixel refinement against the line pixels
 (:mod:`fivepoint_sports.register`; when no surface fits, the first is looked at again:
 :data:`MAX_LOOKS`), the keypoints the image confirms, the off-plane points measured where the
 ground calibration predicts them (:mod:`fivepoint_sports.detect.references`), and, when one is

@@ -11,6 +11,7 @@ import numpy as np
 
 from ..camera import Camera, resized_points
 from ..courts.model import Court
+from ..detect.pixels import BRIGHT_LINES, DARK_LINES
 from ..frames.result import FrameRecord, FrameResult
 from ..frames.working_size import to_working_size
 
@@ -86,18 +87,26 @@ def draw_debug(image: np.ndarray, result, court: Court) -> np.ndarray:
         draw_court(d, camera, court, (0, 160, 0))
         draw_points(d, keypoints, (0, 255, 255))
         draw_points(d, references, (255, 0, 255), marker=cv2.MARKER_TILTED_CROSS)
-    title = f"{result.status} {result.method} points={result.n_points}"
-    if result.camera is not None:
-        cam = result.camera
-        title += (f" f={cam.focal_px:.0f}px C=({cam.centre[0]:.1f},{cam.centre[1]:.1f},"
-                  f"{cam.centre[2]:.1f}) rms={result.reproj_rms_px or 0:.2f}px")
     for img, label in ((a, "line pixels / surface"), (b, "lines by direction"),
-                       (c, "fitted court + matched samples"), (d, title)):
+                       (c, "fitted court + matched samples"), (d, sheet_title(result))):
         cv2.putText(img, label, (10, 24), cv2.FONT_HERSHEY_SIMPLEX, 0.7, (0, 0, 0), 4,
                     cv2.LINE_AA)
         cv2.putText(img, label, (10, 24), cv2.FONT_HERSHEY_SIMPLEX, 0.7, (255, 255, 255), 1,
                     cv2.LINE_AA)
     return np.vstack([np.hstack([a, b]), np.hstack([c, d])])
+
+
+def sheet_title(result: FrameResult) -> str:
+    """The debug sheet's summary of a frame: status, method, points, the camera, and the lines'
+    polarity where they were not the bright lines looked for first."""
+    title = f"{result.status} {result.method} points={result.n_points}"
+    if result.camera is not None:
+        cam = result.camera
+        title += (f" f={cam.focal_px:.0f}px C=({cam.centre[0]:.1f},{cam.centre[1]:.1f},"
+                  f"{cam.centre[2]:.1f}) rms={result.reproj_rms_px or 0:.2f}px")
+    if result.ok and result.line_polarity != BRIGHT_LINES:
+        title += " dark lines" if result.line_polarity == DARK_LINES else " lines of either tone"
+    return title
 
 
 def debug_sheet_jpeg(image: np.ndarray, result: FrameResult, court: Court) -> bytes:

@@ -528,9 +528,9 @@ _HARD_PAINTS = ((40, 40, 190), (150, 70, 30), (120, 40, 110), (30, 170, 220), (4
 def _hard_floor(img: np.ndarray, court: Court, tex: Callable[[Any], np.ndarray],
                 rng: np.random.Generator, s: float) -> None:
     """What real indoor floors have and plain renders do not: a second tone of the playing
-    colour over both ends and the centre (two woods, the same hue and light, less chroma), a saturated out-of-bounds band, a large
-    logo across the centre line, and the lines of another sport's smaller court in another
-    colour (a multi-sport hall)."""
+    colour over both ends and the centre (two woods, the same hue and light, less chroma), a
+    saturated out-of-bounds band, a large logo across the centre line, and the lines of another
+    sport's smaller court in another colour (a multi-sport hall)."""
     hl, hw = court.half_length, court.half_width
     playing = np.array([[-hl, -hw], [hl, -hw], [hl, hw], [-hl, hw]])
     colours = [np.array(_HARD_PAINTS[i], np.float32)

@@ -12,6 +12,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from fivepoint_sports import load_court
 from fivepoint_sports.detect.ellipses import detect_ellipse, detect_ellipses
 from fivepoint_sports.detect.lines import (
     LOOKS,
@@ -22,7 +23,6 @@ from fivepoint_sports.detect.lines import (
     lines_on_surface,
     painted_lines,
 )
-from fivepoint_sports import load_court
 from fivepoint_sports.detect.pixels import (
     BRIGHT_LINES,
     DARK_LINES,

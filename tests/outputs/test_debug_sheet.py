@@ -1,0 +1,18 @@
+"""The debug sheet's summary line."""
+
+from __future__ import annotations
+
+from fivepoint_sports import Camera
+from fivepoint_sports.detect.pixels import DARK_LINES, EITHER_LINES
+from fivepoint_sports.frames.result import FrameResult
+from fivepoint_sports.outputs.debug_sheet import sheet_title
+
+
+def test_the_debug_sheet_says_when_the_lines_were_not_bright() -> None:
+    camera = Camera.look_at([0.0, -30.0, 10.0], [0.0, 0.0, 0.0], 1000.0, [640.0, 360.0])
+    assert "lines" not in sheet_title(FrameResult("ok", camera, "homography"))
+    assert sheet_title(FrameResult("ok", camera, "homography", line_polarity=DARK_LINES)
+                       ).endswith(" dark lines")
+    assert sheet_title(FrameResult("ok", camera, "homography", line_polarity=EITHER_LINES)
+                       ).endswith(" lines of either tone")
+    assert sheet_title(FrameResult("no_fit")) == "no_fit  points=0"
