@@ -359,4 +359,3 @@ def test_spawn_and_serve_are_best_effort(tmp_path, scene, monkeypatch):
     assert rec.web_url is None and rec.viewer_url is None
     rows, _, _ = read_rrd(path)
     assert frames_with(rows["plots/focal_px"], "Scalars:scalars") == [0]
-
