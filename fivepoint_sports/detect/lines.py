@@ -266,9 +266,10 @@ def painted_lines(lines: list[ImageLine], image: np.ndarray, contrast: float | N
     gray = smooth_luminance(image) if smoothed is None else smoothed
     if polarity != EITHER_LINES:
         return [ln for ln in lines if _painted(ln, gray, contrast)]
+    turned = np.float32(255.0) - gray  # dark lines are the bright ones of the turned frame
     lab = cv2.GaussianBlur(cv2.cvtColor(image, cv2.COLOR_BGR2LAB).astype(np.float32), (0, 0), 1.0)
-    return [ln for ln in lines if _painted(ln, gray, contrast)
-            or _painted(ln, np.float32(255.0) - gray, contrast) or _off_the_edge(ln, lab, contrast)]
+    return [ln for ln in lines if _painted(ln, gray, contrast) or _painted(ln, turned, contrast)
+            or _off_the_edge(ln, lab, contrast)]
 
 
 def _off_the_edge(ln: ImageLine, lab: np.ndarray, contrast: float) -> bool:

@@ -252,14 +252,14 @@ def _non_max_suppression(strength: np.ndarray, normal: np.ndarray, ys: np.ndarra
 
 def line_evidence(image: np.ndarray, court: Court | None = None,
                   side_contrast: float | None = None, surface_rank: int = 0,
-                  ridge: tuple | None = None, polarity: int = BRIGHT_LINES) -> LineEvidence:
+                  ridge: Ridge | None = None, polarity: int = BRIGHT_LINES) -> LineEvidence:
     """Line pixels of a frame: ridge strength, thinned line pixels within the playing surface
     (:func:`.surface_mask` of ``surface_rank``), their distance transform and normals (at
     candidate pixels only), for lines of that ``polarity`` (:data:`.BRIGHT_LINES`,
     :data:`.DARK_LINES` or :data:`.EITHER_LINES`: each pixel's stronger ridge, no two-sided
-    tests). Ridge pixels beside a stronger ridge of the other polarity are its flanks
-    (:data:`FLANK_RATIO`), not lines. ``side_contrast`` (default :data:`SIDE_CONTRAST`) turns on the
-    two-sided test of :func:`darker_on_both_sides`; ``ridge``: the frame's :func:`frame_ridge`
+    tests, and pixels beside a stronger ridge of the other polarity are its flanks,
+    :data:`FLANK_RATIO`, not lines). ``side_contrast`` (default :data:`SIDE_CONTRAST`) turns on
+    the two-sided test of :func:`darker_on_both_sides`; ``ridge``: the frame's :func:`frame_ridge`
     of that polarity when already computed (for another surface)."""
     side_contrast = SIDE_CONTRAST if side_contrast is None else side_contrast
     gray = oriented_gray(image, polarity)

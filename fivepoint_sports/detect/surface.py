@@ -125,9 +125,7 @@ def _chroma_region(lab: np.ndarray, smooth: np.ndarray, peak: tuple[int, int]) -
     """The pixels of a histogram peak's colour (within :data:`SURFACE_CHROMA`), and the smooth
     ones of its hue in shade or sun."""
     ia, ib = peak
-    da = lab[..., 1].astype(np.float32) - (ia * 4 + 2)
-    db = lab[..., 2].astype(np.float32) - (ib * 4 + 2)
-    close = da * da + db * db < SURFACE_CHROMA**2
+    close = _chroma_distance2(lab, peak) < SURFACE_CHROMA**2
     # in shade (or sun) a surface's chroma goes with its light, its hue turns a little
     pa, pb = ia * 4 + 2 - 128.0, ib * 4 + 2 - 128.0
     peak_chroma = math.hypot(pa, pb)
@@ -150,6 +148,14 @@ def _chroma_region(lab: np.ndarray, smooth: np.ndarray, peak: tuple[int, int]) -
         close |= ((ratio >= SHADE_MIN_RATIO) & (ratio <= 1.0 / SHADE_MIN_RATIO)
                   & (np.abs(turn) <= SHADE_HUE_DEG) & smooth)
     return close
+
+
+def _chroma_distance2(lab: np.ndarray, peak: tuple[int, int]) -> np.ndarray:
+    """Squared (a, b) distance of every pixel of a Lab image from a chroma-histogram peak's
+    colour (the centre of its 4-unit bin)."""
+    da = lab[..., 1].astype(np.float32) - (peak[0] * 4 + 2)
+    db = lab[..., 2].astype(np.float32) - (peak[1] * 4 + 2)
+    return da * da + db * db
 
 
 def _large_parts(close: np.ndarray, lower_only: bool = False) -> np.ndarray:
@@ -179,12 +185,10 @@ def _grown(region: np.ndarray, lab: np.ndarray, smooth: np.ndarray, peak: tuple[
     the other tone of a floor of two woods or a bleached painted area of the same wood does
     (players and painted lines between them part them from the region). Shade, darker, is the
     shade rule's (:data:`SHADE_HUE_DEG`)."""
-    ia, ib = peak
-    da = lab[..., 1].astype(np.float32) - (ia * 4 + 2)
-    db = lab[..., 2].astype(np.float32) - (ib * 4 + 2)
     light = lab[..., 0].astype(np.float32)
     dl = light - float(np.median(light[region]))
-    near = (da * da + db * db < GROW_CHROMA**2) & (np.abs(dl) <= GROW_LIGHT) & smooth & ~region
+    near = (_chroma_distance2(lab, peak) < GROW_CHROMA**2) & (np.abs(dl) <= GROW_LIGHT) \
+        & smooth & ~region
     return region | _large_parts(near, lower_only=True)
 
 

@@ -27,8 +27,9 @@ class FrameResult:
     matched line samples (and points) to the image evidence; ``std`` the standard deviations
     of the camera from the line samples (:func:`.line_fit_std`: ``focal_px``, ``cam_x`` ..
     ``cam_z`` in m, ``pan_deg``, ``tilt_deg``, ``roll_deg``), empty when they cannot fix it;
-    ``line_polarity`` whether the lines were found brighter (1) or darker (-1) than the floor
-    (``detect.pixels.BRIGHT_LINES`` / ``DARK_LINES``: what tracking looks for next).
+    ``line_polarity`` whether the lines were found brighter (1) or darker (-1) than the floor,
+    or of either polarity (0) (``detect.pixels.BRIGHT_LINES`` / ``DARK_LINES`` /
+    ``EITHER_LINES``: what tracking looks for next).
     """
 
     status: str
