@@ -30,7 +30,7 @@ from ..detect.ridge import LineEvidence, frame_ridge, line_evidence, line_polari
 from ..detect.vanishing import court_families
 from ..errors import DegenerateConfigurationError
 from ..register.matching import LineMatches, match_samples, ridge_floor
-from ..register.model import ModelLines, circle_chords, model_lines
+from ..register.model import ModelLines, large_circles, model_lines
 from ..register.scoring import surface_agreement
 from ..register.search import Registration, canonical_camera, register_court
 from ..solve.covariance import line_sample_variance
@@ -216,7 +216,7 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
     families = court_families(lines, evidence, image)
     if keep_debug:
         debug["lines"] = lines
-    circles = bool(circle_chords(court, model))
+    circles = bool(large_circles(court))
     ellipses = detect_ellipses(evidence, lines, 1) if circles else []
     if keep_debug:
         debug["ellipses"] = ellipses

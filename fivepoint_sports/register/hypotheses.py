@@ -8,6 +8,7 @@ horizon).
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 
@@ -17,7 +18,7 @@ from ..courts.model import Court
 from ..detect.ellipses import ImageEllipse
 from ..detect.lines import ImageLine
 from ..geometry import homographies_from_four
-from .model import ModelLines, circle_chords
+from .model import ModelLines, circle_chords, large_circles
 
 #: image lines per family that enter the search (the most supported), at least and at most
 LINES_PER_FAMILY = 5
@@ -212,6 +213,88 @@ def circle_hypotheses(ellipse: ImageEllipse, fam_a: list[ImageLine], fam_b: list
     if not imgs:
         return np.zeros((0, 3, 3))
     return homographies_from_four(np.concatenate(worlds), np.concatenate(imgs))
+
+
+def _conic_quads(C: np.ndarray, lines: np.ndarray, own: tuple[bool, bool]) -> np.ndarray:
+    """(..., 4, 2) the four points of :func:`arc_line_hypotheses` for pairs of lines
+    (..., 2, 3) and the conic C (3, 3): where each line meets the conic (``own``) or where the
+    line from the pair's crossing p to that line's pole does. NaN where a line misses."""
+    p = np.cross(lines[..., 0, :], lines[..., 1, :])
+    poles = lines @ np.linalg.inv(C).T  # the pole of a line l is C^-1 l
+    through = np.cross(p[..., None, :], poles)  # (..., 2, 3)
+    chosen = np.where(np.array(own)[:, None], lines, through)
+    with np.errstate(all="ignore"):
+        return _lines_conic(chosen, C).reshape(lines.shape[:-2] + (4, 2))
+
+
+def _circle_conic(xc: float, yc: float, r: float) -> np.ndarray:
+    """The conic matrix of the court circle of centre (xc, yc) and radius r."""
+    return np.array([[1.0, 0.0, -xc], [0.0, 1.0, -yc], [-xc, -yc, xc * xc + yc * yc - r * r]])
+
+
+#: the four orders of two points on each of two lines
+_ALONG_EACH_LINE = ([0, 1, 2, 3], [1, 0, 2, 3], [0, 1, 3, 2], [1, 0, 3, 2])
+
+
+def arc_line_hypotheses(ellipse: ImageEllipse, fam_a: list[ImageLine], fam_b: list[ImageLine],
+                        court: Court, model: ModelLines) -> np.ndarray:
+    """Homographies from a court circle or arc seen as an ellipse and any two court lines,
+    painted where they need not meet it: what a half-court view shows (the three-point arc, the
+    far sideline and the halfway line or the end line), where :func:`circle_hypotheses` needs a
+    chord.
+
+    A homography keeps poles and polars: the two lines' crossing p (a vanishing point when they
+    are parallel) and each line's pole w.r.t. the ellipse map to their court counterparts, so
+    the line through p and each pole meets the ellipse in the images of two known points of the
+    circle, as does a line that crosses it: four points, in either order along each line. Two
+    lines of one image family go to two levels of one court direction, lines of the two
+    families to one of each; every assignment and circle of :func:`.large_circles` is
+    returned, for :func:`plausible` to prune (mirrored views among them) and the search to
+    score."""
+    C = ellipse.conic / np.abs(ellipse.conic).max()
+    circles = tuple(large_circles(court))
+    a, b = _order_family(fam_a), _order_family(fam_b)
+    if not circles or np.linalg.matrix_rank(C) < 3:
+        return np.zeros((0, 3, 3))
+    levels = {"y": tuple((0.0, 1.0, -float(v)) for v in model.y_levels),
+              "x": tuple((1.0, 0.0, -float(v)) for v in model.x_levels)}
+    cross = [(l1, l2) for l1 in a for l2 in b]
+    same = [*itertools.combinations(a, 2), *itertools.combinations(b, 2)]
+    Hs = []
+    for pairs, kinds in ((cross, ("yx", "xy")), (same, ("yy", "xx"))):
+        if not pairs:
+            continue
+        rows = np.array([[l1.homogeneous, l2.homogeneous] for l1, l2 in pairs])
+        for own in itertools.product((False, True), repeat=2):
+            img = _conic_quads(C, rows, own)
+            img = img[np.isfinite(img).all(axis=(1, 2))]
+            for k1, k2 in kinds:
+                worlds = _court_quads(circles, levels[k1], levels[k2], own)
+                if not len(img) or not len(worlds):
+                    continue
+                gw, gi = np.meshgrid(np.arange(len(worlds)), np.arange(len(img)), indexing="ij")
+                Hs.append(homographies_from_four(worlds, img, (gw.ravel(), gi.ravel())))
+    if not Hs:
+        return np.zeros((0, 3, 3))
+    Hs = np.concatenate(Hs)
+    return Hs[np.isfinite(Hs).all(axis=(1, 2))]
+
+
+@functools.lru_cache(maxsize=64)
+def _court_quads(circles: tuple[tuple[float, float, float], ...],
+                 first: tuple[tuple[float, float, float], ...],
+                 second: tuple[tuple[float, float, float], ...],
+                 own: tuple[bool, bool]) -> np.ndarray:
+    """The court side of :func:`arc_line_hypotheses`, (Q, 4, 2), the same for every frame: the
+    four points of each circle with each court line of ``first`` and a different one of
+    ``second`` (homogeneous), in each order along each line."""
+    pairs = np.array([(L1, L2) for L1, L2 in itertools.product(first, second) if L1 != L2]
+                     ).reshape(-1, 2, 3)
+    quads = np.concatenate([_conic_quads(_circle_conic(*c), pairs, own) for c in circles])
+    quads = quads[np.isfinite(quads).all(axis=(1, 2))]
+    quads = np.concatenate([quads[:, o] for o in _ALONG_EACH_LINE])
+    quads.setflags(write=False)
+    return quads
 
 
 def _circle_quads(C: np.ndarray, vp: np.ndarray, e0: np.ndarray, e1: np.ndarray,

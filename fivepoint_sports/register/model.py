@@ -13,6 +13,11 @@ from ..courts.model import Court, CourtLine
 
 #: circles and arcs smaller than this (m) give no hypotheses (corner arcs, spots)
 CIRCLE_MIN_RADIUS = 3.0
+#: ... but with two lines (:func:`large_circles`) circles down to this one do: basketball's
+#: centre and free-throw circles (1.8 m) are what a centre-court view shows with the halfway
+#: line and the far sideline (on the EuroLeague frames 2 -> 4 of 40 fitted, none wrongly);
+#: corner arcs and spots (1 m or less) stay too small for their ellipse to place a court
+ARC_LINE_MIN_RADIUS = 1.5
 
 
 @dataclass(frozen=True)
@@ -56,11 +61,19 @@ def model_lines(court: Court, step: float = 0.5) -> ModelLines:
                       np.vstack(tans), np.concatenate(idx))
 
 
+def large_circles(court: Court) -> list[tuple[float, float, float]]:
+    """The (xc, yc, r) of every court circle or arc of radius at least
+    :data:`ARC_LINE_MIN_RADIUS`: those whose ellipse the registration can start from (with two
+    lines, :func:`.arc_line_hypotheses`); empty when the court has none, and then no ellipse
+    need be looked for."""
+    return [(float(c.centre[0]), float(c.centre[1]), float(c.radius)) for c in court.lines
+            if c.kind in ("circle", "arc") and c.radius >= ARC_LINE_MIN_RADIUS]
+
+
 def circle_chords(court: Court, model: ModelLines) -> list[tuple[float, ...]]:
     """The (xc, yc, r, x0, h) of every court circle or arc (of radius at least
     :data:`CIRCLE_MIN_RADIUS`) and court line x = x0 that meets it at painted points (half-chord
-    h): what :func:`.circle_hypotheses` can use; empty when the court has none, and then its
-    ellipse need not be looked for."""
+    h): what :func:`.circle_hypotheses` can use."""
     return [(float(c.centre[0]), float(c.centre[1]), float(c.radius), x0,
              math.sqrt(max(float(c.radius) ** 2 - (x0 - float(c.centre[0])) ** 2, 0.0)))
             for c in court.lines if c.kind in ("circle", "arc")

@@ -26,7 +26,7 @@ from ..detect.lines import ImageLine
 from ..detect.ridge import LineEvidence
 from ..errors import DegenerateConfigurationError
 from ..solve.from_points import camera_from_homography
-from .hypotheses import circle_hypotheses, enumerate_hypotheses, plausible
+from .hypotheses import arc_line_hypotheses, circle_hypotheses, enumerate_hypotheses, plausible
 from .matching import REFINE_SCHEDULE, LineMatches, match_samples, refine_levels, ridge_floor
 from .model import ModelLines, coarse_model, model_lines
 from .scoring import (
@@ -159,7 +159,8 @@ def _all_hypotheses(families: tuple[list[ImageLine], list[ImageLine]], court: Co
     """The homographies (K, 3, 3) of every line hypothesis, then of every ellipse's, and where
     each came from (K,): 0 for the lines, i for the i-th ellipse (counting from 1)."""
     Hs = [enumerate_hypotheses(families[0], families[1], model)]
-    Hs += [circle_hypotheses(e, families[0], families[1], court, model) for e in ellipses]
+    Hs += [np.concatenate([circle_hypotheses(e, *families, court, model),
+                           arc_line_hypotheses(e, *families, court, model)]) for e in ellipses]
     source = np.concatenate([np.full(len(H), i) for i, H in enumerate(Hs)])  # 0: lines
     return np.concatenate(Hs), source
 

@@ -187,18 +187,45 @@ def test_a_frame_that_fits_no_court_is_looked_at_again(monkeypatch) -> None:
 
 def test_a_circle_without_its_line_gives_way_to_the_next(monkeypatch) -> None:
     # the end of the centre circle without the halfway line, and the penalty area with its arc
-    # (as in WC14's frame 172): the centre circle makes no hypothesis, the penalty arc on the
-    # penalty area's front does
+    # (as in WC14's frame 172): with chords only, the centre circle makes no hypothesis and the
+    # penalty arc on the penalty area's front does; with two lines the first circle suffices
     import fivepoint_sports.frames.cold as pipeline
+    import fivepoint_sports.register.search as search
 
     court = load_court("soccer")
     truth = Camera.from_angles(74.8, 83.6, 0.0, [0.4, -73.9, 13.5], 3200.0, [639.5, 359.5])
     img = draw_frame(court, truth, surface=SURFACES["soccer"], seed=1, occluders=12)
     result = calibrate_image(img, court, keep_debug=True)
+    assert result.ok and len(result.debug["ellipses"]) == 1
+    df, dc, dr = _errors(result.camera, truth)
+    assert df < 0.01 and dr < 0.2 and dc < 0.01 * np.linalg.norm(truth.centre)
+    monkeypatch.setattr(search, "arc_line_hypotheses", lambda *args: np.zeros((0, 3, 3)))
+    result = calibrate_image(img, court, keep_debug=True)
     assert result.ok and len(result.debug["ellipses"]) == 2
     df, dc, dr = _errors(result.camera, truth)
     assert df < 0.01 and dr < 0.2 and dc < 0.01 * np.linalg.norm(truth.centre)
     monkeypatch.setattr(pipeline, "MAX_ELLIPSES", 1)
+    assert calibrate_image(img, court).status == "no_fit"
+
+
+@pytest.mark.parametrize("centre, target, focal", [
+    ((2.0, -18.0, 8.0), (2.0, 3.5), 2200.0), ((2.0, -18.0, 8.0), (2.5, 2.0), 2600.0),
+    ((3.0, -16.0, 7.0), (3.0, 2.5), 2400.0)])
+def test_a_centre_court_basketball_view_is_calibrated_from_its_circles(
+        monkeypatch, centre: tuple[float, ...], target: tuple[float, float], focal: float
+) -> None:
+    # the halfway line, the far sideline, the centre circle and the three-point arc: one line
+    # of each direction, no chord of a large circle; two lines and a circle's ellipse do it
+    import fivepoint_sports.register.search as search
+
+    court = load_court("basketball")
+    truth = Camera.look_at(list(centre), [*target, 0.0], focal, [640.0, 360.0], 0.3)
+    img = draw_frame(court, truth, surface=SURFACES["basketball"], seed=1, occluders=8)
+    result = calibrate_image(img, court)
+    assert result.ok, result.status
+    df, dc, dr = _errors(result.camera, truth)
+    assert df < 0.005 and dr < 0.1 and dc < 0.005 * np.linalg.norm(truth.centre)
+    monkeypatch.setattr(search, "arc_line_hypotheses", lambda *args: np.zeros((0, 3, 3)))
     assert calibrate_image(img, court).status == "no_fit"
 
 

@@ -5,6 +5,8 @@ from __future__ import annotations
 import cv2
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from synthetic import court_candidates, draw_frame
 
 from fivepoint_sports import Camera, load_court
@@ -13,7 +15,11 @@ from fivepoint_sports.detect.ellipses import ImageEllipse
 from fivepoint_sports.detect.lines import ImageLine
 from fivepoint_sports.detect.ridge import LineEvidence, line_evidence
 from fivepoint_sports.frames.cold import MIN_COURT_COVERAGE, calibrate_image
-from fivepoint_sports.register.hypotheses import circle_hypotheses, plausible
+from fivepoint_sports.register.hypotheses import (
+    arc_line_hypotheses,
+    circle_hypotheses,
+    plausible,
+)
 from fivepoint_sports.register.matching import (
     REFINE_SCHEDULE,
     brighter_on_both_sides,
@@ -46,10 +52,10 @@ def _image_conic(camera: Camera, centre: tuple[float, float], r: float) -> np.nd
     return Hi.T @ C @ Hi
 
 
-def _closest_px(Hs: np.ndarray, camera: Camera) -> float:
+def _closest_px(Hs: np.ndarray, camera: Camera, sport: str = "soccer") -> float:
     """Pixel distance, worst over the court's keypoints in view, of the hypothesis closest to
     the camera's homography (a hypothesis may map the court half-turned)."""
-    court = load_court("soccer")
+    court = load_court(sport)
     pts = np.array([p[:2] for p in court.keypoints.values()] + [[0.0, 0.0]])
     truth = camera.project(np.column_stack([pts, np.zeros(len(pts))]))
     seen = (truth[:, 0] > 0) & (truth[:, 0] < 1280) & (truth[:, 1] > 0) & (truth[:, 1] < 720)
@@ -93,6 +99,48 @@ def test_penalty_arc_and_the_area_line_give_the_camera() -> None:
     ellipse = ImageEllipse(_image_conic(cam, (xc, 0.0), r), 300)
     Hs = circle_hypotheses(ellipse, [touchline], [area_line], court, model)
     assert _closest_px(Hs, cam) < 0.01
+
+
+@settings(max_examples=25, deadline=None)
+@given(x=st.floats(4.0, 12.0), back=st.floats(12.0, 25.0), height=st.floats(5.0, 15.0),
+       focal=st.floats(1200.0, 3000.0), same_family=st.booleans())
+def test_three_point_arc_and_two_lines_give_a_half_court_camera(
+        x: float, back: float, height: float, focal: float, same_family: bool) -> None:
+    # a half-court view: the arc, the far sideline and the halfway line (or the lane's far
+    # side), no line through the arc's centre or across it at painted points
+    court = load_court("basketball")
+    model = model_lines(court)
+    arc = next(ln for ln in court.lines if ln.name == "right_three_point_arc")
+    xc, r = float(arc.centre[0]), float(arc.radius)
+    cam = Camera.look_at([x, -back, height], [x + 2.0, 2.0, 0.0], focal, [640.0, 360.0])
+    far = float(model.y_levels.max())
+    sideline = _image_line(cam, (0.0, far), (14.0, far))
+    if same_family:
+        lane_y = float(model.y_levels[-3])
+        other = _image_line(cam, (8.0, lane_y), (14.0, lane_y))
+        fam_a, fam_b = [sideline, other], []
+    else:
+        other = _image_line(cam, (0.0, -7.0), (0.0, 7.0))
+        fam_a, fam_b = [sideline], [other]
+    ellipse = ImageEllipse(_image_conic(cam, (xc, 0.0), r), 300)
+    Hs = arc_line_hypotheses(ellipse, fam_a, fam_b, court, model)
+    assert _closest_px(Hs, cam, "basketball") < 0.01
+    kept = Hs[plausible(Hs, np.array([640.0, 360.0]), (1280, 720), court)]
+    assert _closest_px(kept, cam, "basketball") < 0.01
+
+
+def test_arc_line_hypotheses_need_a_circle_and_a_proper_ellipse() -> None:
+    court = load_court("tennis")  # no circle
+    model = model_lines(court)
+    cam = Camera.look_at([0.0, -20.0, 8.0], [0.0, 0.0, 0.0], 1500.0, [640.0, 360.0])
+    a = _image_line(cam, (-5.0, 5.46), (5.0, 5.46))
+    b = _image_line(cam, (0.0, -5.0), (0.0, 5.0))
+    ellipse = ImageEllipse(_image_conic(cam, (0.0, 0.0), 4.0), 300)
+    assert arc_line_hypotheses(ellipse, [a], [b], court, model).shape == (0, 3, 3)
+    flat = ImageEllipse(np.diag([1.0, 0.0, -1.0]), 300)  # two lines, not an ellipse
+    basketball = load_court("basketball")
+    assert arc_line_hypotheses(flat, [a], [b], basketball,
+                               model_lines(basketball)).shape == (0, 3, 3)
 
 
 def _soccer_view() -> tuple[Court, Camera, LineEvidence]:
