@@ -45,6 +45,10 @@ What it measures (one table; every figure printed beside its target)
 * **Resolution** on WC14: the frames resized to 640 x 360, 960 x 540 and 1920 x 1080
   (:data:`RESOLUTIONS`), each camera mapped back to 1280 x 720 (``Camera.resized``) and scored as
   above: IoU_part mean (failures 0) and median time (``--skip wc14-resolution``: three more runs).
+* **Batch** on WC14: the frames as a user passes a batch of stills, through ``fivepoint
+  calibrate`` with tracking on and with ``--no-track`` (:func:`run_wc14_batch`): tracking must
+  change no frame, since consecutive stills look alike and no cut need show between them
+  (``--skip wc14-batch``: two more runs).
 * **Time per frame** of ``calibrate_image`` (wall clock around the call), median and 90th
   percentile, per dataset, on one thread: ``OMP_NUM_THREADS``, ``OPENBLAS_NUM_THREADS``,
   ``MKL_NUM_THREADS`` and ``OPENCV_FOR_THREADS_NUM`` are set to 1 before numpy is imported and
@@ -91,6 +95,7 @@ import json  # noqa: E402
 import math  # noqa: E402
 import platform  # noqa: E402
 import re  # noqa: E402
+import subprocess  # noqa: E402
 import sys  # noqa: E402
 import tempfile  # noqa: E402
 import time  # noqa: E402
@@ -499,6 +504,53 @@ def wc14_resolution_row(name: str, outs: dict[float, list[FrameOutcome]]) -> Row
     times = " | ".join(f"{summarise(o.time_ms for o in v).median:.0f}" for v in outs.values())
     return Row(name, f"resolution: IoU_part mean (%) / median ms, at {sizes}",
                f"{means} / {times}")
+
+
+#: a calibrated WC14 frame is wrong when its IoU_part is under this
+WC14_WRONG_IOU = 0.8
+
+
+def run_wc14_batch(limit: int | None, tmp: Path, track: bool) -> dict[str, tuple[str, float]]:
+    """The WC14 frames as a user passes a batch of stills, in one ``fivepoint calibrate`` run
+    (a subprocess, so the CLI's own set-up counts): per frame its method and IoU_part (0 when
+    not ``ok``). With ``track`` the tracker follows from one file to the next wherever it sees
+    no cut: consecutive WC14 frames come from the same matches and look alike."""
+    truths = list(wc14_truths(limit))
+    files = [str(DATA / "wc14" / "images" / t.frame) for t in truths]
+    out = tmp / f"wc14_batch_{'track' if track else 'no_track'}.csv"
+    subprocess.run([sys.executable, "-m", "fivepoint_sports.cli", "calibrate", *files,
+                    "--court", "soccer", "--csv", str(out), "--quiet",
+                    "--track" if track else "--no-track"], check=False, capture_output=True)
+    rows = {Path(r["source"]).name: r for r in csv.DictReader(out.open())} \
+        if out.is_file() else {}
+    length, width = WC14_TEMPLATE_M
+    scored = {}
+    for t in truths:
+        r = rows.get(t.frame)
+        iou = 0.0
+        if r is not None and r["status"] == "ok":
+            H = np.array([float(r[f"h{i}{j}"]) for i in (1, 2, 3) for j in (1, 2, 3)])
+            iou = iou_part(t.H, H.reshape(3, 3), t.image_size, length, width)
+        scored[t.frame] = (r["method"] if r is not None else "", iou)
+    return scored
+
+
+def wc14_batch_row(name: str, tracked: dict[str, tuple[str, float]],
+                   cold: dict[str, tuple[str, float]]) -> Row:
+    """IoU_part mean (failures 0) and wrong ``ok`` frames of the batch run tracking on, against
+    the same batch ``--no-track``: the target is that tracking changes nothing."""
+    def summary(run: dict[str, tuple[str, float]]) -> tuple[float, int]:
+        ious = [iou for _, iou in run.values()]
+        return float(np.mean(ious)) if ious else math.nan, sum(0 < i < WC14_WRONG_IOU
+                                                                  for i in ious)
+    (mt, wt), (mc, wc) = summary(tracked), summary(cold)
+    n_tracked = sum(m.startswith("tracked") for m, _ in tracked.values())
+    moved = sum(abs(tracked[k][1] - cold[k][1]) > 0.01 for k in tracked if k in cold)
+    return Row(name, "batch of files through the CLI: IoU_part mean (%) / wrong ok "
+                     f"(IoU_part < {WC14_WRONG_IOU}), tracking on | --no-track",
+               f"{_pct(mt, 2)} / {wt} | {_pct(mc, 2)} / {wc} ({n_tracked} frames tracked, "
+               f"{moved} moved > 0.01)", "tracking = --no-track",
+               bool(moved == 0 and wt <= wc))
 
 
 def run_wc14(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome], None],
@@ -1081,7 +1133,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--shift-m", type=float, default=1.0, help="self-test shift (m)")
     parser.add_argument("--seed", type=int, default=0, help="self-test noise seed")
     parser.add_argument("--skip", nargs="*", default=[],
-                        choices=["wc14", "wc14-stability", "wc14-resolution", "vnl",
+                        choices=["wc14", "wc14-stability", "wc14-resolution", "wc14-batch", "vnl",
                                  "tennis", "dfl", "gasby", "renders", "hard-floors"],
                         help="sections to leave out")
     parser.add_argument("--render-seeds", type=int, nargs="+", default=[RENDER_SEED],
@@ -1137,6 +1189,14 @@ def main(argv: list[str] | None = None) -> int:
                                          resized_frame(k)) for k in RESOLUTIONS}
                     timings["wc14 resolution"] = time.perf_counter() - t0
                     rows.append(wc14_resolution_row(f"WC14 ({len(outs)} frames)", sized))
+                if "wc14-batch" not in args.skip and not args.self_test:
+                    t0 = time.perf_counter()
+                    with tempfile.TemporaryDirectory(prefix="fivepoint_wc14_") as tmp:
+                        batch = {track: run_wc14_batch(args.limit, Path(tmp), track)
+                                 for track in (True, False)}
+                    timings["wc14 batch"] = time.perf_counter() - t0
+                    rows.append(wc14_batch_row(f"WC14 ({len(outs)} frames)", batch[True],
+                                               batch[False]))
                 goal = [o for o in outs if o.goal_in_view]
                 rest = [o for o in outs if not o.goal_in_view]
                 rows += wc14_rows(f"WC14, goal in view ({len(goal)})", goal, False)

@@ -36,6 +36,12 @@ TRACK_SCHEDULE = (10.0, 5.0, 3.0)
 MIN_PROFILE_CONTRAST = 6.0
 #: a track is lost when fewer than this share of the samples in view find their line
 MIN_TRACK_FRACTION = 0.4
+#: ... or fewer than this share of what the shot's frames found (the median of its last
+#: :data:`SHOT_MEMORY` frames, the cold start's own measured the tracker's way): a view that
+#: changed without a cut the thumbnails see (one still of a pitch after another, a cut to a
+#: camera alike) explains the frame worse than its shot did
+MIN_SHOT_SHARE = 0.8
+SHOT_MEMORY = 10
 #: a cut: the mean absolute difference of two small grey thumbnails above this (grey levels)
 CUT_THRESHOLD = 16.0
 #: every this many tracked frames the detector looks again: a track started on a wrong fit, or
@@ -115,6 +121,7 @@ class Tracker:
     _since_check: int = field(default=0, repr=False)
     _pp: np.ndarray | None = field(default=None, repr=False)  # at the working size
     _polarity: int = field(default=BRIGHT_LINES, repr=False)  # of the shot's lines
+    _fractions: list[float] = field(default_factory=list, repr=False)  # the shot's, in order
 
     def __post_init__(self) -> None:
         self.model = self.model or model_lines(self.court)
@@ -132,42 +139,48 @@ class Tracker:
             self._reset()
         result = None
         if self._camera is not None:
-            gray = oriented(gray, self._polarity)  # the lines as the cold fit found them
-            result = self._track(gray, image.shape[1], image.shape[0])
+            # the lines as the cold fit found them
+            result = self._track(oriented(gray, self._polarity), image.shape[1], image.shape[0])
             self._since_check += 1
             if result is not None and self._since_check >= RECHECK_EVERY:
-                result = self._recheck(image, result)
+                result = self._recheck(image, gray, result)
         if result is None:
             self._reset()
-            result = self._cold(image)
+            result = self._cold(image, gray)
         if scale != 1.0:
             to_frame_pixels(result, scale)
         result.time_s = time.perf_counter() - t0
         return result
 
-    def _cold(self, image: np.ndarray) -> FrameResult:
+    def _cold(self, image: np.ndarray, gray: np.ndarray) -> FrameResult:
         result = calibrate_image(image, self.court, self._pp, model=self.model)
         self._since_check = 0
         if result.ok:
-            self._camera = result.camera
-            self._centres = [result.camera.centre]
-            self._polarity = result.line_polarity
+            self._start(result, gray)
         return result
 
-    def _recheck(self, image: np.ndarray, tracked: FrameResult) -> FrameResult:
+    def _start(self, cold: FrameResult, gray: np.ndarray) -> None:
+        """Track from the cold fit ``cold`` of the frame of grey image ``gray``: what the shot's
+        frames must explain is first what this fit explains, matched the tracker's way."""
+        self._camera, self._centres = cold.camera, [cold.camera.centre]
+        self._polarity = cold.line_polarity
+        matches = match_profiles(cold.camera, oriented(gray, self._polarity), self.model,
+                                 TRACK_SCHEDULE[-1], self._polarity == EITHER_LINES)
+        self._fractions = [len(matches.world) / max(matches.in_view, 1)]
+
+    def _recheck(self, image: np.ndarray, gray: np.ndarray, tracked: FrameResult) -> FrameResult:
         """Detect afresh; keep the track unless the detection explains the lines clearly better
         (then the track restarts from it)."""
         cold = calibrate_image(image, self.court, self._pp, model=self.model)
         self._since_check = 0
         if cold.ok and cold.matched_fraction > tracked.matched_fraction + 0.1:
             self._reset()
-            self._camera, self._centres = cold.camera, [cold.camera.centre]
-            self._polarity = cold.line_polarity
+            self._start(cold, gray)
             return cold
         return tracked
 
     def _reset(self) -> None:
-        self._camera, self._centres, self._fixed = None, [], None
+        self._camera, self._centres, self._fixed, self._fractions = None, [], None, []
 
     def _track(self, gray: np.ndarray, w: int, h: int) -> FrameResult | None:
         try:
@@ -176,9 +189,11 @@ class Tracker:
         except (DegenerateConfigurationError, ValueError, np.linalg.LinAlgError, cv2.error):
             return None
         fraction = len(matches.world) / max(matches.in_view, 1)
-        if len(matches.world) < 30 or fraction < MIN_TRACK_FRACTION:
+        shot = float(np.median(self._fractions[-SHOT_MEMORY:])) if self._fractions else 0.0
+        if len(matches.world) < 30 or fraction < max(MIN_TRACK_FRACTION, MIN_SHOT_SHARE * shot):
             return None
         self._camera = cam
+        self._fractions.append(fraction)
         method = "tracked" if self._fixed is None else "tracked_fixed"
         if self.fix_position and self._fixed is None:
             self._centres.append(cam.centre)

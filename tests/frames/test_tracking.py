@@ -8,11 +8,13 @@ from pathlib import Path
 import numpy as np
 import pytest
 from conftest import rotation_error_deg
+from synthetic import draw_frame
 from typer.testing import CliRunner
 
-from fivepoint_sports import load_court
+from fivepoint_sports import Camera, load_court
 from fivepoint_sports.batch.sources import read_frames
 from fivepoint_sports.cli import app
+from fivepoint_sports.frames.cold import calibrate_image
 from fivepoint_sports.frames.tracking import Tracker, is_cut
 from fivepoint_sports.outputs.camera_csv import camera_from_row, read_camera_csv
 from fivepoint_sports.synth.clip import render_clip
@@ -58,6 +60,31 @@ def test_fixed_position_within_a_shot() -> None:
     assert "tracked_fixed" in methods
     first = methods.index("tracked_fixed")
     assert all(m == "tracked_fixed" for m in methods[first:])  # one shot: stays fixed
+
+
+#: pairs of stills of one pitch, the second a nearby view (target moved by dx, dy m, zoomed):
+#: close enough that no cut is seen and the first's camera tracks onto the second's lines
+#: wrongly (7.2 m and 2.8 m off, matched 0.42 and 0.66) unless it must explain them as well
+#: as its shot did
+STILL_PAIRS = [((0.95, 9.01, 1473.0), (10.77, -2.26, 0.9905), 0),
+               ((-10.98, 5.22, 1331.8), (-1.28, -1.54, 1.0147), 32)]
+
+
+@pytest.mark.parametrize("view, move, seed", STILL_PAIRS)
+def test_stills_in_a_row_are_not_tracked_onto_each_other(
+        view: tuple[float, float, float], move: tuple[float, float, float], seed: int) -> None:
+    court = load_court("soccer")
+    (x, y, f), (dx, dy, zoom) = view, move
+    cams = [Camera.look_at([0.0, -60.0, 18.0], [x, y, 0.0], f, [640.0, 360.0]),
+            Camera.look_at([0.0, -60.0, 18.0], [x + dx, y + dy, 0.0], f * zoom, [640.0, 360.0])]
+    images = [draw_frame(court, cam, surface=(60, 125, 70), seed=s, occluders=6)
+              for cam, s in zip(cams, (seed, seed + 1000))]
+    tracker = Tracker(court)
+    for cam, image in zip(cams, images):
+        tracked, cold = tracker.step(image), calibrate_image(image, court)
+        assert tracked.ok and cold.ok
+        assert np.linalg.norm(tracked.camera.centre - cam.centre) < 0.5
+        np.testing.assert_allclose(tracked.camera.centre, cold.camera.centre, atol=1e-6)
 
 
 def test_cut_detector() -> None:
