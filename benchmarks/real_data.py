@@ -157,6 +157,7 @@ TARGETS = {
 
 CSV_FIELDS = (
     "dataset", "frame", "status", "error", "method", "time_ms", "n_points", "reproj_rms_px",
+    "matched_fraction", "explained_fraction",
     "focal_px", "cam_x", "cam_y", "cam_z", "pan_deg", "tilt_deg", "roll_deg",
     "iou_part", "iou_whole", "iou_court", "iou_paint", "iou_three_point", "iou_centre_circle",
     "goal_in_view", "focal_rel_err", "position_err_m",
@@ -700,6 +701,59 @@ def run_gasby(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome]
     return outs
 
 
+#: each real set's frames (every :data:`WRONG_COURT_EVERY`-th) against courts of other sports:
+#: the court a user might pick by mistake, none the footage shows
+WRONG_COURTS = {"wc14": ("tennis", "volleyball", "basketball"),
+                "vnl": ("tennis", "badminton", "basketball"),
+                "tennis": ("soccer", "volleyball", "badminton"),
+                "dfl": ("tennis", "volleyball", "basketball"),
+                "gasby": ("tennis", "volleyball", "badminton")}
+WRONG_COURT_EVERY = 10
+
+
+def _set_frames(key: str, limit: int | None) -> Iterator[tuple[np.ndarray | None, Truth]]:
+    """The frames of the real set ``key`` of :data:`WRONG_COURTS`."""
+    if key == "wc14":
+        return wc14_frames(limit)
+    if key == "gasby":
+        return gasby_frames(limit)
+    return point_frames(key, limit)
+
+
+def run_wrong_courts(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome], None]
+                     ) -> dict[str, list[FrameOutcome]]:
+    """Every :data:`WRONG_COURT_EVERY`-th frame of each real set calibrated with each of its
+    :data:`WRONG_COURTS`: any ``ok`` among them is wrong. Outcomes per set, all courts pooled;
+    each logged as dataset ``wrong:<set>:<court>``."""
+    outs: dict[str, list[FrameOutcome]] = {}
+    for key, courts in WRONG_COURTS.items():
+        folder = {"wc14": "wc14", "gasby": "basketball_gasby"}.get(key) or POINT_SETS[key][0]
+        if not (DATA / folder / "annotations.json").is_file():
+            continue
+        for i, (image, truth) in enumerate(_set_frames(key, limit)):
+            if i % WRONG_COURT_EVERY:
+                continue
+            for name in courts:
+                out = calibrate(calib, image, load_court(name), truth)
+                out.dataset = f"wrong:{key}:{name}"
+                log(out)
+                outs.setdefault(key, []).append(out)
+    return outs
+
+
+def wrong_court_rows(outs: dict[str, list[FrameOutcome]]) -> list[Row]:
+    """Per set, how many of its frames calibrated with another sport's court came back ``ok``
+    (the target: none)."""
+    rows = []
+    for key, part in outs.items():
+        courts = ", ".join(WRONG_COURTS[key])
+        n_ok = sum(o.ok for o in part)
+        rows.append(Row(f"wrong court: {key}", f"ok of {len(part)} (every "
+                        f"{WRONG_COURT_EVERY}th frame as {courts})", f"{n_ok}", "0",
+                        n_ok == 0))
+    return rows
+
+
 def _call_render(render_clip: Callable[..., Any], sport: str, path: Path, frames: int,
                  seed: int, size: tuple[int, int], hard: bool = False) -> None:
     """``render_clip`` with whichever of the usual keyword names it takes."""
@@ -802,6 +856,8 @@ class FrameCsv:
             "method": getattr(res, "method", ""), "time_ms": o.time_ms,
             "n_points": getattr(res, "n_points", ""),
             "reproj_rms_px": getattr(res, "reproj_rms_px", ""),
+            "matched_fraction": getattr(res, "matched_fraction", ""),
+            "explained_fraction": getattr(res, "explained_fraction", ""),
             "iou_part": o.iou_part, "iou_whole": o.iou_whole,
             **{f"iou_{k}": v for k, v in o.region_iou.items()},
             "goal_in_view": "" if o.goal_in_view is None else int(o.goal_in_view),
@@ -1134,7 +1190,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--seed", type=int, default=0, help="self-test noise seed")
     parser.add_argument("--skip", nargs="*", default=[],
                         choices=["wc14", "wc14-stability", "wc14-resolution", "wc14-batch", "vnl",
-                                 "tennis", "dfl", "gasby", "renders", "hard-floors"],
+                                 "tennis", "dfl", "gasby", "wrong-court", "renders", "hard-floors"],
                         help="sections to leave out")
     parser.add_argument("--render-seeds", type=int, nargs="+", default=[RENDER_SEED],
                         help=f"render seeds, each a clip per sport, pooled (default "
@@ -1238,6 +1294,10 @@ def main(argv: list[str] | None = None) -> int:
                              "circle, at the model's line centre-lines); failures count 0")
             else:
                 notes.append("basketball_gasby/annotations.json not found: skipped")
+        if have_data and "wrong-court" not in args.skip and not args.self_test:
+            t0 = time.perf_counter()
+            rows += wrong_court_rows(run_wrong_courts(calib, args.limit, csv_out))
+            timings["wrong court"] = time.perf_counter() - t0
         if "renders" not in args.skip:
             try:
                 import fivepoint_sports.synth.clip  # noqa: F401

@@ -31,7 +31,7 @@ from ..detect.vanishing import court_families
 from ..errors import DegenerateConfigurationError
 from ..register.matching import LineMatches, match_samples, ridge_floor
 from ..register.model import ModelLines, large_circles, model_lines
-from ..register.scoring import surface_agreement
+from ..register.scoring import explained_share, surface_agreement
 from ..register.search import Registration, canonical_camera, register_court
 from ..solve.covariance import line_sample_variance
 from ..solve.from_points import calibrate_points
@@ -257,9 +257,11 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
             refs = {}
     if keep_debug:
         debug["matches"] = matches
+    line_px = np.concatenate([ln.pixels for ln in lines] or [np.zeros((0, 2))])
+    explained = explained_share(camera, court, np.round(line_px), evidence.shape)
     return done(FrameResult("ok", camera, method, keypoints, refs, residual_rms(camera, matches),
                             fraction, std=line_fit_std(camera, matches),
-                            line_polarity=evidence.polarity))
+                            line_polarity=evidence.polarity, explained_fraction=explained))
 
 
 def _registered(evidence: LineEvidence, families: tuple[list[ImageLine], list[ImageLine]],

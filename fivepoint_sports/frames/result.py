@@ -29,7 +29,9 @@ class FrameResult:
     ``cam_z`` in m, ``pan_deg``, ``tilt_deg``, ``roll_deg``), empty when they cannot fix it;
     ``line_polarity`` whether the lines were found brighter (1) or darker (-1) than the floor,
     or of either polarity (0) (``detect.pixels.BRIGHT_LINES`` / ``DARK_LINES`` /
-    ``EITHER_LINES``: what tracking looks for next).
+    ``EITHER_LINES``: what tracking looks for next); ``explained_fraction`` the share of the
+    frame's detected line pixels on and about the court that its projected lines explain
+    (:func:`.explained_share`; for a tracked frame, that of its shot's cold start).
     """
 
     status: str
@@ -43,6 +45,7 @@ class FrameResult:
     debug: dict[str, Any] = field(default_factory=dict, repr=False)
     std: dict[str, float] = field(default_factory=dict)
     line_polarity: int = 1
+    explained_fraction: float | None = None
 
     @property
     def ok(self) -> bool:

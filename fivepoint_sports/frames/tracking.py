@@ -122,6 +122,7 @@ class Tracker:
     _pp: np.ndarray | None = field(default=None, repr=False)  # at the working size
     _polarity: int = field(default=BRIGHT_LINES, repr=False)  # of the shot's lines
     _fractions: list[float] = field(default_factory=list, repr=False)  # the shot's, in order
+    _explained: float | None = field(default=None, repr=False)  # the cold start's
 
     def __post_init__(self) -> None:
         self.model = self.model or model_lines(self.court)
@@ -167,6 +168,7 @@ class Tracker:
         matches = match_profiles(cold.camera, oriented(gray, self._polarity), self.model,
                                  TRACK_SCHEDULE[-1], self._polarity == EITHER_LINES)
         self._fractions = [len(matches.world) / max(matches.in_view, 1)]
+        self._explained = cold.explained_fraction
 
     def _recheck(self, image: np.ndarray, gray: np.ndarray, tracked: FrameResult) -> FrameResult:
         """Detect afresh; keep the track unless the detection explains the lines clearly better
@@ -208,4 +210,5 @@ class Tracker:
         # a fixed centre is itself an estimate: the error bars are those of the frame's own
         # fit, the centre free
         return FrameResult("ok", cam, method, keypoints, {}, rms, fraction,
-                           std=line_fit_std(cam, matches), line_polarity=self._polarity)
+                           std=line_fit_std(cam, matches), line_polarity=self._polarity,
+                           explained_fraction=self._explained)

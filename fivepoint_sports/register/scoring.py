@@ -143,3 +143,35 @@ def unexplained_support(camera: Camera, polylines: list[np.ndarray], pixels: np.
     if runs:
         cv2.polylines(drawn, runs, False, 1, 9)
     return float(np.sum(drawn[pixels[:, 1], pixels[:, 0]] == 0))
+
+
+#: how far beyond the court's outline (a share of its length and width) the image's lines
+#: count for :func:`explained_share`: a court's surround, not the stands
+EXPLAINED_MARGIN = 0.1
+
+
+def explained_share(camera: Camera, court: Court, pixels: np.ndarray,
+                    shape: tuple[int, int]) -> float:
+    """The share of the detected lines' ``pixels`` ((P, 2), in the image of ``shape``) on and
+    about the camera's court (its outline grown by :data:`EXPLAINED_MARGIN`) that lie on one of
+    its projected lines (:func:`unexplained_support`): the check the matched fraction cannot
+    make. That one asks whether the image shows the model; this asks whether the model explains
+    the image's lines. The wrong court for the footage (a tennis frame as badminton), or a
+    court laid on look-alike lines, leaves painted lines over the floor unexplained. 1.0 when no
+    line pixel lies there."""
+    h, w = shape
+    grown = 1.0 + EXPLAINED_MARGIN
+    half_x, half_y = grown * court.length / 2, grown * court.width / 2
+    pixels = np.asarray(pixels, int).reshape(-1, 2)
+    inside = (pixels[:, 0] >= 0) & (pixels[:, 0] < w) & (pixels[:, 1] >= 0) & (pixels[:, 1] < h)
+    pixels = pixels[inside]
+    if not len(pixels):
+        return 1.0
+    with np.errstate(all="ignore"):
+        ground = camera.backproject_to_ground(pixels.astype(float))
+    near = (np.abs(ground[:, 0]) <= half_x) & (np.abs(ground[:, 1]) <= half_y)
+    near &= np.isfinite(ground).all(axis=1)
+    if not near.any():
+        return 1.0
+    unexplained = unexplained_support(camera, court.polylines(0.5), pixels[near], shape)
+    return 1.0 - unexplained / float(near.sum())

@@ -30,6 +30,7 @@ from fivepoint_sports.register.matching import (
 from fivepoint_sports.register.model import coarse_model, model_lines
 from fivepoint_sports.register.scoring import (
     agreed,
+    explained_share,
     score_hypotheses,
     surface_agreement,
     unexplained_support,
@@ -141,6 +142,26 @@ def test_arc_line_hypotheses_need_a_circle_and_a_proper_ellipse() -> None:
     basketball = load_court("basketball")
     assert arc_line_hypotheses(flat, [a], [b], basketball,
                                model_lines(basketball)).shape == (0, 3, 3)
+
+
+def test_explained_share_counts_line_pixels_on_and_about_the_court() -> None:
+    court = load_court("tennis")
+    cam = Camera.look_at([0.0, -22.0, 9.0], [0.0, 0.0, 0.0], 1400.0, [640.0, 360.0])
+    shape = (720, 1280)
+    on = np.round(cam.project(np.column_stack([court.polylines(0.05)[0][:, :2],
+                                               np.zeros(len(court.polylines(0.05)[0]))])))
+    on = on[(on[:, 0] >= 0) & (on[:, 0] < 1280) & (on[:, 1] >= 0) & (on[:, 1] < 720)]
+    assert explained_share(cam, court, on, shape) == pytest.approx(1.0)
+    # a painted line of another sport along the court, 2 m from its centre line
+    other = np.round(cam.project(np.column_stack([np.linspace(-9, 9, 200), np.full(200, 2.0),
+                                                  np.zeros(200)])))
+    share = explained_share(cam, court, np.vstack([on, other]), shape)
+    assert share == pytest.approx(len(on) / (len(on) + len(other)), abs=0.02)
+    # the stands (far beyond the court) do not count
+    stands = np.round(cam.project(np.column_stack([np.linspace(-10, 10, 200), np.full(200, 30.0),
+                                                   np.full(200, 5.0)])))
+    assert explained_share(cam, court, np.vstack([on, stands]), shape) == pytest.approx(1.0)
+    assert explained_share(cam, court, np.zeros((0, 2)), shape) == 1.0
 
 
 def _soccer_view() -> tuple[Court, Camera, LineEvidence]:
