@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import math
+import reprlib
 from pathlib import Path
 from typing import Annotated, Any
 
@@ -12,29 +13,49 @@ import typer
 import yaml
 from rich.table import Table
 
-from ..courts.loader import list_courts, load_court
+from ..courts.loader import list_courts, load_court, read_yaml
 from ..courts.model import Court
 from ..errors import CourtFileError
 from ..solve.from_points import CalibrationResult, calibrate_points
 from .common import console, fail
 
+#: the largest image coordinate (px) and court coordinate (m) a points file may give: beyond
+#: them no camera is meant (a typo, or a value that would overflow the solve)
+MAX_PIXEL = 1e6
+MAX_METRES = 1000.0
 
-def _numbers(value: Any, n: int, field: str, source: str) -> np.ndarray:
-    """``value`` as n finite floats, or a ValueError naming the file and field."""
-    try:
-        arr = np.asarray(value, dtype=float) if isinstance(value, (list, tuple)) else None
+
+def _numbers(value: Any, n: int, field: str, source: str, bound: float = MAX_PIXEL,
+             positive: bool = False) -> np.ndarray:
+    """``value`` as n finite numbers within +-``bound`` (and above 0 if ``positive``), or a
+    ValueError naming the file and field (``true`` is not a number here, though YAML's and
+    Python's booleans pass for 1)."""
+    what = "two" if n == 2 else "three"
+    items = value if isinstance(value, (list, tuple)) else None
+    try:  # (YAML 1.1 reads 1e6 as a string: a number written so is still one)
+        if items is None or len(items) != n or any(isinstance(v, bool) for v in items):
+            raise ValueError
+        arr = np.array([float(v) for v in items])
     except (TypeError, ValueError):
-        arr = None
-    if arr is None or arr.shape != (n,) or not np.isfinite(arr).all():
-        what = "two" if n == 2 else "three"
-        raise ValueError(f"{source}: `{field}` must be {what} numbers, got {value!r}")
+        raise ValueError(f"{source}: `{field}` must be {what} numbers, got {_shown(value)}"
+                         ) from None
+    if not np.isfinite(arr).all() or (np.abs(arr) > bound).any():
+        raise ValueError(f"{source}: `{field}` must be {what} finite numbers within "
+                         f"+-{bound:g}, got {_shown(value)}")
+    if positive and (arr <= 0).any():
+        raise ValueError(f"{source}: `{field}` must be positive, got {_shown(value)}")
     return arr
+
+
+def _shown(value: Any, limit: int = 80) -> str:
+    """The repr of a value from a file, shortened (a value may be huge)."""
+    return reprlib.repr(value)[:limit]
 
 
 def _court_arg(name_or_path: str, params: Any = None, source: str = "") -> Court:
     """A court by name or YAML path; CourtFileError (a ValueError) says what is wrong."""
     if params is not None and not isinstance(params, dict):
-        raise ValueError(f"{source}: `court_parameters` must be a mapping, got {params!r}")
+        raise ValueError(f"{source}: `court_parameters` must be a mapping, got {_shown(params)}")
     try:
         return load_court(name_or_path, **(params or {}))
     except CourtFileError as exc:
@@ -71,7 +92,7 @@ def load_points_file(path: Path, court_override: str | None = None,
     Raises ValueError with the file and field on malformed input.
     """
     try:
-        doc = yaml.safe_load(path.read_text())
+        doc = read_yaml(path.read_text())
     except yaml.YAMLError as exc:
         raise ValueError(f"{path}: not valid YAML ({exc})") from None
     except UnicodeDecodeError:
@@ -80,9 +101,9 @@ def load_points_file(path: Path, court_override: str | None = None,
         raise ValueError(f"{path}: expected a mapping with `points` and `image_size` or "
                          "`principal_point`")
     if "principal_point" in doc:
-        pp = _numbers(doc["principal_point"], 2, "principal_point", str(path))
+        pp = _numbers(doc["principal_point"], 2, "principal_point", str(path), positive=True)
     elif "image_size" in doc:
-        pp = _numbers(doc["image_size"], 2, "image_size", str(path)) / 2.0
+        pp = _numbers(doc["image_size"], 2, "image_size", str(path), positive=True) / 2.0
     else:
         raise ValueError(f"{path}: give `image_size: [width, height]` or "
                          "`principal_point: [cx, cy]`")
@@ -103,7 +124,7 @@ def load_points_file(path: Path, court_override: str | None = None,
         if not isinstance(p, dict) or "image" not in p or "world" not in p:
             raise ValueError(f"{path}: `points[{i}]` needs `image: [u, v]` and `world: [x, y, z]`")
         x.append(_numbers(p["image"], 2, f"points[{i}].image", str(path)))
-        X.append(_numbers(p["world"], 3, f"points[{i}].world", str(path)))
+        X.append(_numbers(p["world"], 3, f"points[{i}].world", str(path), MAX_METRES))
         names.append(str(p.get("name", f"#{i}")))
     return np.array(x), np.array(X), pp, names
 

@@ -96,6 +96,65 @@ def list_courts() -> list[str]:
     return sorted(p.name[:-5] for p in BUNDLED.iterdir() if p.name.endswith(".yaml"))
 
 
+#: no court value (a coordinate or size in metres, an angle in degrees) lies beyond this: a
+#: keypoint at 1e6 m took 45 s and 4.8 GB before numpy gave up
+MAX_COURT_VALUE = 1000.0
+#: a YAML document may expand, its aliases followed, to at most this many nodes: a "billion
+#: laughs" file of a few hundred bytes expands to 10^9, and any message that shows a value of
+#: it would take minutes and gigabytes to build. A court file has a few hundred
+MAX_YAML_NODES = 100_000
+
+
+class _BoundedLoader(yaml.SafeLoader):
+    """PyYAML's safe loader that refuses a document expanding past :data:`MAX_YAML_NODES`
+    before anything is built from it."""
+
+    def compose_document(self) -> yaml.Node:
+        node = super().compose_document()
+        _expanded_size(node, {}, set())
+        return node
+
+    def construct_mapping(self, node: yaml.MappingNode, deep: bool = False) -> dict[Any, Any]:
+        """A mapping, refusing a key given twice (YAML keeps the last without a word)."""
+        seen = set()
+        for key_node, _ in node.value:
+            key = self.construct_object(key_node, deep=deep)
+            if isinstance(key, str) and key in seen:
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"`{key}` is given twice", key_node.start_mark)
+            seen.add(key)
+        return super().construct_mapping(node, deep=deep)
+
+
+def _expanded_size(node: yaml.Node, sizes: dict[int, int], open_nodes: set[int]) -> int:
+    """The node count of ``node`` with every alias followed (``sizes`` memoises shared nodes);
+    a yaml.YAMLError past :data:`MAX_YAML_NODES` or for an alias inside its own anchor."""
+    key = id(node)
+    if key in sizes:
+        return sizes[key]
+    if key in open_nodes:
+        raise yaml.YAMLError("an alias refers to the value that contains it")
+    open_nodes.add(key)
+    if isinstance(node, yaml.MappingNode):
+        children = [n for pair in node.value for n in pair]
+    elif isinstance(node, yaml.SequenceNode):
+        children = list(node.value)
+    else:
+        children = []
+    size = 1 + sum(_expanded_size(child, sizes, open_nodes) for child in children)
+    open_nodes.discard(key)
+    if size > MAX_YAML_NODES:
+        raise yaml.YAMLError(f"its aliases expand it past {MAX_YAML_NODES} values")
+    sizes[key] = size
+    return size
+
+
+def read_yaml(text: str) -> Any:
+    """The document of a YAML text, safely (plain data only) and bounded
+    (:data:`MAX_YAML_NODES`); yaml.YAMLError when malformed or too large."""
+    return yaml.load(text, Loader=_BoundedLoader)  # noqa: S506 (a SafeLoader)
+
+
 def load_court(name_or_path: str | Path, **params: float) -> Court:
     """Load a court by name (``courts/<name>.yaml``) or from a YAML file path.
 
@@ -105,7 +164,7 @@ def load_court(name_or_path: str | Path, **params: float) -> Court:
     path = _court_path(name_or_path)
     file = _display(path)
     try:
-        data = yaml.safe_load(path.read_text(encoding="utf-8"))
+        data = read_yaml(path.read_text(encoding="utf-8"))
     except OSError as exc:
         raise CourtFileError(file, f"cannot read the file: {exc.strerror or exc}") from None
     except yaml.YAMLError as exc:
@@ -230,21 +289,30 @@ class _Builder:
         return value
 
     def number(self, value: Any, field: str, positive: bool = False) -> float:
-        """A number or an expression of the parameters (and, if asked, a positive one)."""
+        """A number or an expression of the parameters (and, if asked, a positive one), within
+        :data:`MAX_COURT_VALUE`."""
         what = "a positive number" if positive else "a number"
         try:
             result = evaluate(value, self.names)
-        except ValueError as exc:
+        except (ValueError, OverflowError) as exc:
             self.fail(field, f"expected {what}, got {show_value(value)}: {exc}")
+        shown = show_value(value) + (f" (= {result:g})" if isinstance(value, str) else "")
         if positive and result <= 0:
-            shown = show_value(value) + (f" (= {result:g})" if isinstance(value, str) else "")
             self.fail(field, f"expected {what}, got {shown}")
+        self.check_bounded(result, field, shown)
         return result
 
     def literal(self, value: Any, field: str, what: str = "") -> float:
         if not _is_real(value):
             self.fail(field, f"{what}expected a number, got {show_value(value)}")
+        self.check_bounded(float(value), field, show_value(value))
         return float(value)
+
+    def check_bounded(self, value: float, field: str, shown: str) -> None:
+        """Fail for a value no court has (metres, degrees): beyond :data:`MAX_COURT_VALUE`."""
+        if abs(value) > MAX_COURT_VALUE:
+            self.fail(field, f"expected a value within +-{MAX_COURT_VALUE:g} (metres or "
+                             f"degrees; no court is larger), got {shown}")
 
     def rgb(self, value: Any, field: str) -> RGB:
         items = self.sequence(value, field, 3)
@@ -575,6 +643,9 @@ class _Builder:
                         self.fail(pfield, f"must contain {{{a}}}, like its object's name")
                 xyz = self.coordinates(coords, pfield, ("x", "y", "z"))
                 self.check_positive(template, xyz, paxes, pfield)
+                if xyz[2] < 0:
+                    self.fail(_join(pfield, "z"), f"must be >= 0: `{template}` would stand "
+                                                  "below the court's plane")
                 for pf in _copies(paxes, bound):
                     name = _fill(template, pf)
                     points[name] = (pf["x"] * xyz[0], pf["y"] * xyz[1], xyz[2])

@@ -53,11 +53,25 @@ def test_solve_json(points_file: Path) -> None:
     ("content", "message"),
     [
         ("points: [", "not valid YAML"),  # broken YAML
+        ("a: &a [1, 1, 1, 1, 1, 1, 1, 1, 1, 1]\n" + "".join(  # a "billion laughs"
+            f"{b}: &{b} [{', '.join([f'*{a}'] * 10)}]\n" for a, b in zip("abcdefg", "bcdefgh"))
+         + "points: *h\nimage_size: *h\n", "aliases expand it past"),
         ("[1, 2]", "expected a mapping"),  # not a mapping
         ("points: []\nimage_size: [1600, 900]", "`points` must be a list"),  # no points
         ("points: [{image: [1, 2], world: [0, 0, 0]}]", "image_size"),  # no image size
         ("image_size: [1600, 900]\npoints: [{image: [1, 2]}]", r"points\[0\]"),  # no world
         ("image_size: [1600, 900]\npoints: [{image: [1, x], world: [0, 0, 0]}]", "two numbers"),
+        # a boolean is no coordinate; a size is positive; nothing is beyond a court
+        ("image_size: [1600, 900]\npoints: [{image: [1, 2], world: [true, 0, 0]}]",
+         r"points\[0\]\.world. must be three numbers"),
+        ("image_size: [0, 900]\npoints: [{image: [1, 2], world: [0, 0, 0]}]",
+         "`image_size` must be positive"),
+        ("image_size: [-1600, 900]\npoints: [{image: [1, 2], world: [0, 0, 0]}]",
+         "`image_size` must be positive"),
+        ("image_size: [1600, 900]\npoints: [{image: [1, 2], world: [1e300, 0, 0]}]",
+         r"within \+-1000"),
+        ("image_size: [1600, 900]\npoints: [{image: [1, 2], world: [1e6, 0, 0]}]",
+         r"within \+-1000"),
         ("image_size: [1600, 900]\npoints:\n" + "".join(
             f"  - {{image: [{i}, {i}], world: [{i}, 0, 0]}}\n" for i in range(5)), "collinear"),
     ],

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import copy
 import math
+import time
 from pathlib import Path
 from typing import Any
 
@@ -20,7 +21,7 @@ import yaml
 
 from fivepoint_sports.cli.courts import court_table
 from fivepoint_sports.courts.expressions import evaluate
-from fivepoint_sports.courts.loader import list_courts, load_court
+from fivepoint_sports.courts.loader import list_courts, load_court, read_yaml
 from fivepoint_sports.courts.model import Court, CourtLine, points_on_line
 from fivepoint_sports.errors import CourtFileError
 from fivepoint_sports.outputs.court_diagram import draw_birdseye
@@ -384,6 +385,12 @@ def mutate(data: dict[str, Any], path: tuple[Any, ...], value: Any) -> dict[str,
 
 # (where to change MINIMAL, the new value, field named in the message, part of the problem)
 MALFORMED = [
+    # coordinates no court has: one overflowed, one took 45 s and 4.8 GB
+    (("keypoints", "centre"), [1e300, 0], "keypoints.centre[0]", "within +-1000"),
+    (("keypoints", "centre"), [1e6, 0], "keypoints.centre[0]", "within +-1000"),
+    (("extent", "width"), 5e4, "extent.width", "within +-1000"),
+    # a post top below the ground
+    (("objects", 0, "points", "{y}_post_top"), [0, 3.5, -1], "objects[0].points.{y}_post_top.z", "below the court's plane"),
     # a word where a width belongs
     (("lines", 3, "width"), "wide", "lines[3].width", "expected a positive number, got 'wide'"),
     # a negative width
@@ -480,6 +487,32 @@ def test_unparsable_file(tmp_path: Path, text: str, problem: str) -> None:
     with pytest.raises(CourtFileError, match="bad.yaml") as err:
         load_court(path)
     assert problem in str(err.value)
+
+
+#: a "billion laughs": a few hundred bytes whose aliases expand to 9^9 values
+ALIAS_BOMB = "a: &a [" + ", ".join(["lol"] * 9) + "]\n" + "".join(
+    f"{b}: &{b} [" + ", ".join([f"*{a}"] * 9) + "]\n" for a, b in zip("abcdefgh", "bcdefghi")
+) + "name: *i\nlength: *i\n"
+
+
+def test_a_key_given_twice_is_refused(tmp_path: Path) -> None:
+    text = yaml.safe_dump(MINIMAL, sort_keys=False).replace(
+        "  centre:", "  '{x}_{y}_corner': [1, 1]\n  centre:", 1)
+    path = write(tmp_path, text, "twice.yaml")
+    with pytest.raises(CourtFileError, match=r"`\{x\}_\{y\}_corner` is given twice"):
+        load_court(path)
+
+
+def test_an_alias_bomb_is_refused_before_anything_is_built(tmp_path: Path) -> None:
+    path = write(tmp_path, ALIAS_BOMB, "bomb.yaml")
+    t0 = time.perf_counter()
+    with pytest.raises(CourtFileError, match="aliases expand it past"):
+        load_court(path)
+    assert time.perf_counter() - t0 < 5.0  # (it took minutes and gigabytes)
+    # a few aliases are plain YAML and fine
+    assert read_yaml("a: &x [1, 2]\nb: *x\n") == {"a": [1, 2], "b": [1, 2]}
+    with pytest.raises(yaml.YAMLError, match="contains it"):
+        read_yaml("a: &x [1, *x]\n")
 
 
 # --------------------------------------------------------------------------------------------
