@@ -20,7 +20,7 @@ from ..frames.tracking import Tracker
 from ..outputs.debug_sheet import debug_sheet_jpeg
 from ..register.model import ModelLines, model_lines
 from .plan import Chunk, plan_chunks
-from .sources import Frame, read_frames
+from .sources import MAX_PIXELS, Frame, read_frames
 
 if TYPE_CHECKING:  # it runs the chunks given here
     from .parallel import ParallelRunner
@@ -29,14 +29,15 @@ if TYPE_CHECKING:  # it runs the chunks given here
 def chunk_results(chunk: Chunk, court: Court, *, model: ModelLines | None = None,
                   principal_point: np.ndarray | None = None, track: bool = True,
                   fix_position: bool = True, keep_debug: bool = False,
+                  max_pixels: int = MAX_PIXELS,
                   ) -> Iterator[tuple[Frame, FrameResult | None]]:
     """The frames of a chunk not in ``chunk.skip``, each with its calibration (None for an input
-    that could not be read: ``frame.error`` says why). Tracking (``track``) starts cold at the
-    chunk's first frame."""
+    that could not be read, or is larger than ``max_pixels``: ``frame.error`` says why).
+    Tracking (``track``) starts cold at the chunk's first frame."""
     model = model or model_lines(court)
     tracker = Tracker(court, principal_point, fix_position, model) if track else None
     for source, file in zip(chunk.sources, chunk.files):
-        frames = read_frames(file, chunk.start if chunk.video else 0)
+        frames = read_frames(file, chunk.start if chunk.video else 0, max_pixels)
         try:
             for frame in frames:
                 if chunk.stop is not None and frame.index >= chunk.stop:
@@ -88,13 +89,14 @@ def calibrate_inputs(inputs: str | Path | Sequence[str | Path], court: Court | s
 class RunOptions:
     """How a run calibrates: ``principal_point`` (px, default each frame's centre), ``track``
     within each clip or folder of frames, ``fix_position`` once a shot's frames agree on it,
-    and ``debug_sheets``: every frame calibrated cold (no tracking), its debug sheet in its
-    record."""
+    ``debug_sheets``: every frame calibrated cold (no tracking), its debug sheet in its
+    record, and ``max_pixels``: a larger frame is not decoded (``too_large``)."""
 
     principal_point: np.ndarray | None = None
     track: bool = True
     fix_position: bool = True
     debug_sheets: bool = False
+    max_pixels: int = MAX_PIXELS
 
 
 def chunk_records(chunk: Chunk, court: Court, options: RunOptions = RunOptions(), *,
@@ -106,7 +108,8 @@ def chunk_records(chunk: Chunk, court: Court, options: RunOptions = RunOptions()
                                        principal_point=options.principal_point,
                                        track=options.track and not options.debug_sheets,
                                        fix_position=options.fix_position,
-                                       keep_debug=options.debug_sheets):
+                                       keep_debug=options.debug_sheets,
+                                       max_pixels=options.max_pixels):
         record = FrameRecord.of(frame, result)
         if options.debug_sheets and result is not None:
             record.debug_sheet = debug_sheet_jpeg(frame.image, result, court)

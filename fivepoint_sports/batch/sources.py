@@ -11,6 +11,9 @@ import cv2
 import numpy as np
 
 IMAGE_SUFFIXES = {".jpg", ".jpeg", ".png", ".bmp", ".tif", ".tiff", ".webp"}
+#: the largest frame (pixels) a run decodes, by default: 8K is 33 million; a 40000 x 30000 PNG
+#: of 3.5 MB made OpenCV raise, and a 20000 x 20000 one took 2.4 GB (``--max-pixels``)
+MAX_PIXELS = 100_000_000
 VIDEO_SUFFIXES = {".mp4", ".mov", ".avi", ".mkv", ".m4v", ".mpg", ".mpeg", ".webm", ".ts"}
 
 
@@ -57,11 +60,12 @@ def expand_inputs(inputs: list[str]) -> list[str]:
     return out
 
 
-def read_frames(path: str, start: int = 0) -> Iterator[Frame]:
+def read_frames(path: str, start: int = 0, max_pixels: int = MAX_PIXELS) -> Iterator[Frame]:
     """The frames of an image or video file, from frame ``start``; a file that is missing or
-    unreadable yields one Frame with ``error`` set (a truncated video ends early); so does a
-    folder (:func:`expand_inputs` leaves only one without images or videos: ``no_images``, or
-    ``unreadable`` where it cannot be listed)."""
+    unreadable yields one Frame with ``error`` set (a truncated video ends early), one whose
+    frames are larger than ``max_pixels`` (told from its header, before decoding) ``too_large``;
+    so does a folder (:func:`expand_inputs` leaves only one without images or videos:
+    ``no_images``, or ``unreadable`` where it cannot be listed)."""
     p = Path(path)
     if not p.exists():
         yield Frame(path, 0, None, None, "missing")
@@ -75,7 +79,15 @@ def read_frames(path: str, start: int = 0) -> Iterator[Frame]:
         yield Frame(path, 0, None, None, "no_images")
         return
     if p.suffix.lower() not in VIDEO_SUFFIXES:
-        image = cv2.imread(str(p), cv2.IMREAD_COLOR)
+        size = image_size(p)
+        if size is not None and size[0] * size[1] > max_pixels:
+            yield Frame(path, 0, None, None, "too_large")
+            return
+        try:
+            image = cv2.imread(str(p), cv2.IMREAD_COLOR)
+        except cv2.error:  # past OpenCV's own bound, in a format read without a header here
+            yield Frame(path, 0, None, None, "too_large")
+            return
         if image is None:
             yield Frame(path, 0, None, None, "unreadable")
         elif start == 0:
@@ -84,6 +96,10 @@ def read_frames(path: str, start: int = 0) -> Iterator[Frame]:
     cap = cv2.VideoCapture(str(p))
     if not cap.isOpened():
         yield Frame(path, 0, None, None, "unreadable")
+        return
+    if cap.get(cv2.CAP_PROP_FRAME_WIDTH) * cap.get(cv2.CAP_PROP_FRAME_HEIGHT) > max_pixels:
+        cap.release()
+        yield Frame(path, 0, None, None, "too_large")
         return
     fps = cap.get(cv2.CAP_PROP_FPS) or 0.0
     index = 0
@@ -107,3 +123,58 @@ def read_frames(path: str, start: int = 0) -> Iterator[Frame]:
         cap.release()
     if not produced and start == 0:
         yield Frame(path, 0, None, None, "unreadable")
+
+
+def image_size(path: str | Path) -> tuple[int, int] | None:
+    """(width, height) of a PNG, JPEG, GIF, BMP or WebP file from its header, without decoding
+    it; None for another format or a header not understood."""
+    try:
+        with open(path, "rb") as fh:
+            head = fh.read(64 * 1024)
+    except OSError:
+        return None
+    if head[:8] == b"\x89PNG\r\n\x1a\n" and head[12:16] == b"IHDR":
+        return int.from_bytes(head[16:20], "big"), int.from_bytes(head[20:24], "big")
+    if head[:6] in (b"GIF87a", b"GIF89a"):
+        return int.from_bytes(head[6:8], "little"), int.from_bytes(head[8:10], "little")
+    if head[:2] == b"BM" and len(head) >= 26:
+        return (int.from_bytes(head[18:22], "little", signed=True),
+                abs(int.from_bytes(head[22:26], "little", signed=True)))
+    if head[:4] == b"RIFF" and head[8:12] == b"WEBP":
+        return _webp_size(head)
+    if head[:2] == b"\xff\xd8":
+        return _jpeg_size(head)
+    return None
+
+
+def _jpeg_size(head: bytes) -> tuple[int, int] | None:
+    """A JPEG's size from its first start-of-frame marker (within the bytes read)."""
+    i = 2
+    while i + 9 < len(head):
+        if head[i] != 0xFF:
+            return None
+        marker = head[i + 1]
+        if marker in (0xD8, 0x01) or 0xD0 <= marker <= 0xD7:  # no length
+            i += 2
+            continue
+        length = int.from_bytes(head[i + 2:i + 4], "big")
+        if 0xC0 <= marker <= 0xCF and marker not in (0xC4, 0xC8, 0xCC):
+            return int.from_bytes(head[i + 7:i + 9], "big"), int.from_bytes(head[i + 5:i + 7],
+                                                                              "big")
+        i += 2 + length
+    return None
+
+
+def _webp_size(head: bytes) -> tuple[int, int] | None:
+    """A WebP's size from its first chunk (lossy, lossless or extended)."""
+    chunk = head[12:16]
+    if chunk == b"VP8 " and len(head) >= 30:
+        return (int.from_bytes(head[26:28], "little") & 0x3FFF,
+                int.from_bytes(head[28:30], "little") & 0x3FFF)
+    if chunk == b"VP8L" and len(head) >= 25:
+        bits = int.from_bytes(head[21:25], "little")
+        return (bits & 0x3FFF) + 1, ((bits >> 14) & 0x3FFF) + 1
+    if chunk == b"VP8X" and len(head) >= 30:
+        return (int.from_bytes(head[24:27], "little") + 1,
+                int.from_bytes(head[27:30], "little") + 1)
+    return None

@@ -12,7 +12,7 @@ import typer
 from rich.markup import escape
 
 from ..batch.plan import DEFAULT_CHUNK_FRAMES, Chunk, plan_chunks, total_expected
-from ..batch.sources import expand_inputs
+from ..batch.sources import MAX_PIXELS, expand_inputs
 from ..courts.loader import load_court
 from ..courts.model import Court
 from ..errors import CourtFileError
@@ -41,6 +41,9 @@ Track = Annotated[bool, typer.Option(help="Track from frame to frame within a cl
                                           "detection after cuts).")]
 FixedPosition = Annotated[bool, typer.Option(help="Within a shot, fix the camera's position "
                                                   "once its frames agree on it.")]
+MaxPixels = Annotated[int, typer.Option(
+    min=1, help="Frames of more pixels than this are not decoded: their row says `too_large` "
+                "and the batch goes on (default 100 million; 8K is 33 million).")]
 DebugDir = Annotated[Path | None, typer.Option(
     help="Write a picture per frame showing the line pixels, lines, fitted court and points "
          "(every frame cold).", file_okay=False)]
@@ -67,6 +70,7 @@ def calibrate(
     resume: Resume = False,
     track: Track = True,
     fixed_position: FixedPosition = True,
+    max_pixels: MaxPixels = MAX_PIXELS,
     debug_dir: DebugDir = None,
     principal_point: PrincipalPoint = None,
     workers: Workers = 1,
@@ -107,7 +111,8 @@ def calibrate(
         chunk_frames = DEFAULT_CHUNK_FRAMES
     chunks = plan_chunks(inputs, chunk_frames, done)
     runner = _runner(workers, scheduler, len(chunks)) if parallel else None
-    options = RunOptions(pp, track, fixed_position, debug_sheets=debug_dir is not None)
+    options = RunOptions(pp, track, fixed_position, debug_sheets=debug_dir is not None,
+                         max_pixels=max_pixels)
     progress = _Progress(chunks, quiet)
     try:
         with ExitStack() as stack:

@@ -32,7 +32,7 @@ CSV_COLUMNS = (
 
 #: the ``status`` of an input that gave no frame (``batch.sources.read_frames`` says which; a
 #: resumed run tries it again)
-INPUT_ERRORS = ("missing", "unreadable", "no_images")
+INPUT_ERRORS = ("missing", "unreadable", "no_images", "too_large")
 #: the columns of the standard deviations (``FrameRecord.std``): focal (px), centre (m), pan,
 #: tilt and roll (deg)
 STD_COLUMNS = tuple(f"std_{name}" for name in STD_NAMES)
