@@ -14,6 +14,10 @@ IMAGE_SUFFIXES = {".jpg", ".jpeg", ".png", ".bmp", ".tif", ".tiff", ".webp"}
 #: the largest frame (pixels) a run decodes, by default: 8K is 33 million; a 40000 x 30000 PNG
 #: of 3.5 MB made OpenCV raise, and a 20000 x 20000 one took 2.4 GB (``--max-pixels``)
 MAX_PIXELS = 100_000_000
+#: a video whose frames stop more than this many (and this share) short of the count its
+#: container gives is ``truncated`` (containers estimate the count, some by a frame or two)
+TRUNCATED_SLACK = 2
+TRUNCATED_SHARE = 0.01
 VIDEO_SUFFIXES = {".mp4", ".mov", ".avi", ".mkv", ".m4v", ".mpg", ".mpeg", ".webm", ".ts"}
 
 
@@ -62,7 +66,8 @@ def expand_inputs(inputs: list[str]) -> list[str]:
 
 def read_frames(path: str, start: int = 0, max_pixels: int = MAX_PIXELS) -> Iterator[Frame]:
     """The frames of an image or video file, from frame ``start``; a file that is missing or
-    unreadable yields one Frame with ``error`` set (a truncated video ends early), one whose
+    unreadable yields one Frame with ``error`` set (a video cut short ends with one, ``truncated``,
+    at the frame where it stopped), one whose
     frames are larger than ``max_pixels`` (told from its header, before decoding) ``too_large``;
     so does a folder (:func:`expand_inputs` leaves only one without images or videos:
     ``no_images``, or ``unreadable`` where it cannot be listed)."""
@@ -110,6 +115,7 @@ def read_frames(path: str, start: int = 0, max_pixels: int = MAX_PIXELS) -> Iter
             if not cap.grab():
                 break
             index += 1
+    expected = int(cap.get(cv2.CAP_PROP_FRAME_COUNT) or 0)
     produced = False
     try:
         while True:
@@ -123,6 +129,8 @@ def read_frames(path: str, start: int = 0, max_pixels: int = MAX_PIXELS) -> Iter
         cap.release()
     if not produced and start == 0:
         yield Frame(path, 0, None, None, "unreadable")
+    elif produced and expected - index > max(TRUNCATED_SLACK, TRUNCATED_SHARE * expected):
+        yield Frame(path, index, None, None, "truncated")  # where the frames stopped
 
 
 def image_size(path: str | Path) -> tuple[int, int] | None:

@@ -69,3 +69,29 @@ def test_a_batch_goes_on_past_a_frame_too_large(tmp_path: Path) -> None:
     result = CliRunner().invoke(app, ["calibrate", str(SAMPLE), "--court", "tennis", "--csv",
                                       str(tmp_path / "d.csv"), "--max-pixels", "1000", "--quiet"])
     assert result.exit_code == 1 and "too_large" in (tmp_path / "d.csv").read_text()
+
+
+def _clip(path: Path, frames: int = 100) -> Path:
+    """A small MJPEG AVI of noise frames."""
+    writer = cv2.VideoWriter(str(path), cv2.VideoWriter_fourcc(*"MJPG"), 25, (160, 90))
+    rng = np.random.default_rng(0)
+    for _ in range(frames):
+        writer.write(rng.integers(0, 255, (90, 160, 3), dtype=np.uint8))
+    writer.release()
+    return path
+
+
+def test_a_video_cut_short_ends_with_a_truncated_frame(tmp_path: Path) -> None:
+    whole = _clip(tmp_path / "whole.avi", 30)
+    frames = list(read_frames(str(whole)))
+    assert len(frames) == 30 and all(f.error == "" for f in frames)
+    cut = tmp_path / "cut.avi"
+    cut.write_bytes(whole.read_bytes()[: int(0.4 * whole.stat().st_size)])
+    frames = list(read_frames(str(cut)))
+    assert 5 < len(frames) < 25
+    assert all(f.image is not None for f in frames[:-1])
+    assert frames[-1].error == "truncated" and frames[-1].index == len(frames) - 1
+    result = CliRunner().invoke(app, ["calibrate", str(cut), "--court", "tennis", "--csv",
+                                      str(tmp_path / "c.csv"), "--quiet", "--no-track"])
+    assert result.exit_code == 1 and "truncated" in result.output
+    assert (tmp_path / "c.csv").read_text().splitlines()[-1].split(",")[3] == "truncated"
