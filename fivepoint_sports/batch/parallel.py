@@ -28,11 +28,28 @@ class ChunkOutcome(NamedTuple):
     error: str | None = None
 
 
+#: how often (s) a worker looks whether the process that started it is still there
+PARENT_POLL_S = 1.0
+
+
 def _init_worker() -> None:  # pragma: no cover - runs in the worker processes
     import signal
+    import threading
 
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C and stops us
     cv2.setNumThreads(1)  # one process per core
+    parent = os.getppid()
+    threading.Thread(target=_exit_with_parent, args=(parent,), daemon=True).start()
+
+
+def _exit_with_parent(parent: int) -> None:  # pragma: no cover - runs in the worker processes
+    """Exit this worker once its parent is gone (killed, even by SIGKILL, which it cannot
+    handle): an orphaned worker would otherwise wait for tasks for ever."""
+    import time
+
+    while os.getppid() == parent:
+        time.sleep(PARENT_POLL_S)
+    os._exit(1)
 
 
 class ParallelRunner:

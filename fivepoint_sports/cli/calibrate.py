@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import os
+import signal
 import time
-from contextlib import ExitStack
+from collections.abc import Iterator
+from contextlib import ExitStack, contextmanager
 from pathlib import Path
 from typing import TYPE_CHECKING, Annotated, Any
 
@@ -116,6 +118,7 @@ def calibrate(
     progress = _Progress(chunks, quiet)
     try:
         with ExitStack() as stack:
+            stack.enter_context(_terminate_as_interrupt())
             if runner is not None:
                 stack.enter_context(runner)
             sinks = _open_sinks(stack, csv_path, resume, rrd, court_model, spawn, serve,
@@ -123,9 +126,10 @@ def calibrate(
             sinks.append(stack.enter_context(progress))
             failed_chunks = run_batch(chunks, court_model, sinks, options=options,
                                       runner=runner, on_failure=progress.chunk_failed)
-    except KeyboardInterrupt:
-        err_console.print(f"interrupted: every frame done is in {csv_path} (--resume goes on)")
-        raise typer.Exit(130) from None
+    except KeyboardInterrupt as exc:
+        what = "terminated" if isinstance(exc, _Terminated) else "interrupted"
+        err_console.print(f"{what}: every frame done is in {csv_path} (--resume goes on)")
+        raise typer.Exit(143 if isinstance(exc, _Terminated) else 130) from None
     except (ParallelError, OSError) as exc:  # a disk full, a folder gone: the rows stay
         raise fail(f"{exc}; every frame done is in {csv_path} (--resume goes on)") from None
     if not quiet:
@@ -138,6 +142,28 @@ def calibrate(
                           "frames[/]")
     if progress.bad_inputs or failed_chunks:
         raise typer.Exit(1)
+
+
+class _Terminated(KeyboardInterrupt):
+    """SIGTERM (what ``timeout``, docker and Slurm send), handled as Ctrl-C is."""
+
+
+@contextmanager
+def _terminate_as_interrupt() -> Iterator[None]:
+    """Within the block, SIGTERM stops the run as Ctrl-C does (the rows written stay, the
+    workers are stopped); the previous handler comes back after it."""
+    def handler(signum: int, frame: Any) -> None:
+        raise _Terminated
+
+    try:
+        previous = signal.signal(signal.SIGTERM, handler)
+    except ValueError:  # not the main thread (an embedding application): leave it alone
+        yield
+        return
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
 
 
 def _done_frames(csv_path: Path) -> frozenset[tuple[str, int]]:

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 import pickle
+import subprocess
 import sys
 from pathlib import Path
 
@@ -372,3 +373,62 @@ def test_a_parallel_debug_run_writes_the_sheets_a_serial_one_does(clips: list[Pa
         sheets[how[1]] = {p.name: p.read_bytes() for p in debug.iterdir()}
     assert sorted(sheets["1"]) == [f"f{i}.jpg" for i in range(4)]
     assert sheets["1"] == sheets["2"]  # drawn by the workers, written by the parent
+
+
+def _started(out: Path, rows: int, proc: subprocess.Popen[bytes], timeout_s: float = 120.0
+             ) -> None:
+    """Wait until the run writing ``out`` has written ``rows`` rows."""
+    import time
+
+    deadline = time.monotonic() + timeout_s
+    while time.monotonic() < deadline and proc.poll() is None:
+        if out.exists() and out.read_text().count("\n") > rows:
+            return
+        time.sleep(0.05)
+    raise AssertionError(f"the run wrote fewer than {rows} rows")
+
+
+def test_sigterm_stops_a_run_as_ctrl_c_does(clips: list[Path], tmp_path: Path) -> None:
+    import signal
+
+    out = tmp_path / "cams.csv"
+    proc = subprocess.Popen([sys.executable, "-m", "fivepoint_sports.cli", "calibrate",
+                             *map(str, clips), "--court", "tennis", "--csv", str(out),
+                             "--no-track"], stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    _started(out, 3, proc)
+    proc.send_signal(signal.SIGTERM)
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 143
+    assert b"terminated: every frame done is in" in err and b"Traceback" not in err
+    rows = list(read_camera_csv(out))
+    assert 3 <= len(rows) < 2 * FRAMES and all(r["h33"] for r in rows)
+
+
+def test_workers_exit_when_their_parent_is_killed(clips: list[Path], tmp_path: Path) -> None:
+    import os
+    import signal
+    import time
+
+    out = tmp_path / "cams.csv"
+    proc = subprocess.Popen([sys.executable, "-m", "fivepoint_sports.cli", "calibrate",
+                             *map(str, clips), "--court", "tennis", "--csv", str(out),
+                             "--no-track", "--workers", "2", "--chunk-frames", "6", "--quiet"],
+                            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _started(out, 1, proc)
+    children = [int(p) for p in Path(f"/proc/{proc.pid}/task/{proc.pid}/children")
+                .read_text().split()]
+    assert children  # the workers (and the resource tracker)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+
+    def alive(pid: int) -> bool:
+        try:
+            os.kill(pid, 0)
+        except ProcessLookupError:
+            return False
+        return Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"
+
+    deadline = time.monotonic() + 15 * parallel.PARENT_POLL_S + 10
+    while time.monotonic() < deadline and any(alive(p) for p in children):
+        time.sleep(0.2)
+    assert not any(alive(p) for p in children)
