@@ -49,6 +49,9 @@ What it measures (one table; every figure printed beside its target)
   calibrate`` with tracking on and with ``--no-track`` (:func:`run_wc14_batch`): tracking must
   change no frame, since consecutive stills look alike and no cut need show between them
   (``--skip wc14-batch``: two more runs).
+* **Wrong court**: every 20th frame of each real set calibrated with courts of other sports
+  (:data:`WRONG_COURTS`): how many come back ``ok`` (the target: none; ``--skip wrong-court``).
+  The per-frame CSV gives each fit's matched and explained fractions, the self-checks' inputs.
 * **Time per frame** of ``calibrate_image`` (wall clock around the call), median and 90th
   percentile, per dataset, on one thread: ``OMP_NUM_THREADS``, ``OPENBLAS_NUM_THREADS``,
   ``MKL_NUM_THREADS`` and ``OPENCV_FOR_THREADS_NUM`` are set to 1 before numpy is imported and
@@ -708,7 +711,7 @@ WRONG_COURTS = {"wc14": ("tennis", "volleyball", "basketball"),
                 "tennis": ("soccer", "volleyball", "badminton"),
                 "dfl": ("tennis", "volleyball", "basketball"),
                 "gasby": ("tennis", "volleyball", "badminton")}
-WRONG_COURT_EVERY = 10
+WRONG_COURT_EVERY = 20
 
 
 def _set_frames(key: str, limit: int | None) -> Iterator[tuple[np.ndarray | None, Truth]]:

@@ -18,7 +18,7 @@ from ..batch.sources import MAX_PIXELS, expand_inputs
 from ..courts.loader import load_court
 from ..courts.model import Court
 from ..errors import CourtFileError
-from ..outputs.camera_csv import CsvSink, done_frames
+from ..outputs.camera_csv import CsvSink, DamagedCsvError, done_frames, repair_camera_csv
 from .common import check_not_an_input, check_output, console, err_console, fail, pixel_pair
 
 if TYPE_CHECKING:  # the run loop and what it writes are imported when a run starts
@@ -70,6 +70,9 @@ def calibrate(
     csv_path: CsvPath,
     rrd: RrdPath = None,
     resume: Resume = False,
+    repair: Annotated[bool, typer.Option(
+        help="With --resume, a CSV with damaged rows (an unterminated quote, a row of other "
+             "fields) keeps its whole rows, a copy of it as it was beside it.")] = False,
     track: Track = True,
     fixed_position: FixedPosition = True,
     max_pixels: MaxPixels = MAX_PIXELS,
@@ -102,7 +105,9 @@ def calibrate(
                                      for i in inputs):
         raise fail(f"--debug-dir: {str(debug_dir)!r} holds inputs; its sheets "
                    "(<name>.jpg) would overwrite them")
-    done = _done_frames(csv_path) if resume else frozenset()
+    if repair and not resume:
+        raise fail("--repair goes with --resume")
+    done = _done_frames(csv_path, repair) if resume else frozenset()
     if debug_dir is not None:
         try:
             debug_dir.mkdir(parents=True, exist_ok=True)
@@ -166,12 +171,20 @@ def _terminate_as_interrupt() -> Iterator[None]:
         signal.signal(signal.SIGTERM, previous)
 
 
-def _done_frames(csv_path: Path) -> frozenset[tuple[str, int]]:
+def _done_frames(csv_path: Path, repair: bool = False) -> frozenset[tuple[str, int]]:
     """The (source, frame) of ``csv_path``'s rows that ``--resume`` skips (none when the file
-    does not exist)."""
+    does not exist); a damaged file is refused, or with ``repair`` keeps its whole rows."""
     if not csv_path.exists():
         return frozenset()
     try:
+        try:
+            return done_frames(csv_path)
+        except DamagedCsvError:
+            if not repair:
+                raise
+        copy, dropped = repair_camera_csv(csv_path)
+        err_console.print(f"--repair: dropped {dropped} damaged row(s) of {csv_path} (the file "
+                          f"as it was: {copy})")
         return done_frames(csv_path)
     except ValueError as exc:  # names the file
         raise fail(f"--resume: {exc}") from None

@@ -9,6 +9,7 @@ import csv
 import math
 import os
 import re
+import shutil
 import time
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -244,5 +245,74 @@ def is_done(row: Mapping[str, str | None]) -> bool:
 
 def done_frames(path: str | Path) -> frozenset[tuple[str, int]]:
     """The (source, frame) pairs of a camera CSV that a resumed run skips (:func:`is_done`);
-    a ValueError naming the file if it is not a camera CSV."""
-    return frozenset((r["source"], int(r["frame"])) for r in read_camera_csv(path) if is_done(r))
+    a ValueError naming the file if it is not a camera CSV, and a :class:`DamagedCsvError`
+    naming the line of the first damaged row (:func:`damaged_rows`)."""
+    rows = read_camera_csv(path)  # a file that is not a camera CSV is told so first
+    damaged = damaged_rows(path)
+    if damaged:
+        line, why = damaged[0]
+        raise DamagedCsvError(f"{path}: line {line}: {why} ({len(damaged)} damaged row(s); "
+                              "--repair keeps the whole rows and a copy of the file)")
+    return frozenset((r["source"], int(r["frame"])) for r in rows if is_done(r))
+
+
+class DamagedCsvError(ValueError):
+    """A camera CSV with rows no run of ours writes (edited, or damaged on disk)."""
+
+
+def damaged_rows(path: str | Path) -> list[tuple[int, str]]:
+    """(line, why) of each row of a camera CSV that no run of ours writes: a field holding a
+    line break (an unterminated quote swallows the lines after it), too many or too few fields,
+    a frame that is not a whole number. The last row may be cut short (a killed run's): it is
+    not damage, a resumed run redoes its frame."""
+    try:
+        with open(path, newline="", encoding="utf-8-sig") as fh:
+            reader = csv.reader(fh)
+            header = next(reader, None)
+            if header is None:
+                return []
+            rows = []
+            start = reader.line_num + 1
+            for row in reader:
+                rows.append((start, row, reader.line_num))
+                start = reader.line_num + 1
+    except (ValueError, csv.Error) as exc:
+        raise ValueError(f"{path}: {exc}") from None
+    damaged = []
+    for k, (line, row, end) in enumerate(rows):
+        last = k == len(rows) - 1
+        frame = row[header.index("frame")] if "frame" in header and len(row) > header.index(
+            "frame") else ""
+        if end > line or any("\n" in f or "\r" in f for f in row):
+            damaged.append((line, "a field runs over several lines (an unterminated quote?)"))
+        elif len(row) > len(header):
+            damaged.append((line, f"{len(row)} fields, the header has {len(header)}"))
+        elif len(row) < len(header) and not last:
+            damaged.append((line, f"{len(row)} fields, the header has {len(header)}"))
+        elif not re.fullmatch(r"[0-9]+", frame) and not (last and len(row) < len(header)):
+            damaged.append((line, f"frame {frame!r} is not a frame index"))
+    return damaged
+
+
+def repair_camera_csv(path: str | Path) -> tuple[Path, int]:
+    """Keep the whole rows of a damaged camera CSV (:func:`damaged_rows` drops the others),
+    the file as it was copied beside it first (``<name>.damaged``); returns the copy's path
+    and how many rows were dropped."""
+    path = Path(path)
+    damaged = {line for line, _ in damaged_rows(path)}
+    copy = path.with_name(path.name + ".damaged")
+    shutil.copyfile(path, copy)
+    with open(copy, newline="", encoding="utf-8-sig") as fh:
+        reader = csv.reader(fh)
+        header = next(reader)
+        kept = []
+        start = reader.line_num + 1
+        for row in reader:
+            if start not in damaged:
+                kept.append(row)
+            start = reader.line_num + 1
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(header)
+        writer.writerows(kept)
+    return copy, len(damaged)

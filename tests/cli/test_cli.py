@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import csv
 import re
 from pathlib import Path
 
@@ -382,3 +383,31 @@ def test_render_paints_a_hard_floor_on_request(tmp_path: Path) -> None:
     assert truth[0] == truth[1]
     frames = [cv2.VideoCapture(str(out)).read()[1].astype(float) for out in clips.values()]
     assert np.abs(frames[0] - frames[1]).mean() > 3.0
+
+
+def test_resume_refuses_a_csv_damaged_in_the_middle_and_repair_keeps_its_whole_rows(
+        tmp_path: Path) -> None:
+    frames = tmp_path / "frames"
+    frames.mkdir()
+    for i in range(5):
+        (frames / f"f{i}.jpg").write_bytes(SAMPLE_FRAME.read_bytes())
+    out = tmp_path / "c.csv"
+    args = ["calibrate", str(frames), "--court", "soccer", "--csv", str(out), "--no-track",
+            "--quiet"]
+    assert runner.invoke(app, args).exit_code == 0
+    lines = out.read_text().splitlines(keepends=True)
+    # an unterminated quote in the third row: a CSV parser reads the rest as one field
+    lines[3] = lines[3].replace(",ok,", ',"ok,', 1)
+    out.write_text("".join(lines))
+    result = runner.invoke(app, [*args, "--resume"])
+    assert result.exit_code == 1 and "Traceback" not in result.output
+    assert re.search(r"line 4: a field runs over several lines", result.output), result.output
+    assert out.read_text() == "".join(lines)  # nothing appended to a file no parser reads
+    result = runner.invoke(app, [*args, "--resume", "--repair"])
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "c.csv.damaged").read_text() == "".join(lines)
+    rows = list(csv.DictReader(out.open()))
+    assert sorted(Path(r["source"]).name for r in rows) == [f"f{i}.jpg" for i in range(5)]
+    assert all(r["status"] == "ok" and r["h33"] for r in rows)
+    result = runner.invoke(app, [*args[:-1], "--repair"])
+    assert result.exit_code == 1 and "--repair goes with --resume" in result.output
