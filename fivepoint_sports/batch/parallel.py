@@ -154,6 +154,9 @@ class ParallelRunner:
             try:
                 records, error = fut.result()
             except Exception as exc:  # KilledWorker, a lost connection, ...
+                if client.status != "running":  # the scheduler is gone: no chunk can finish
+                    raise ParallelError(f"lost the Dask scheduler at {self.scheduler} "
+                                        f"({type(exc).__name__})") from None
                 yield ChunkOutcome(i, chunks[i], [], error_message(exc))
                 continue
             finally:

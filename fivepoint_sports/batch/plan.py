@@ -80,40 +80,64 @@ def _bounds(n: int, step: int | None) -> list[tuple[int, int | None]]:
     return [(s, s + step) for s in starts[:-1]] + [(starts[-1], None)]
 
 
+def _by_source(pairs: Iterable[tuple[str, int]]) -> dict[str, set[int]]:
+    out: dict[str, set[int]] = {}
+    for source, index in pairs:
+        out.setdefault(source, set()).add(int(index))
+    return out
+
+
+def _replay_from(first: int, start: int, starts: set[int] | None) -> int:
+    """Where a chunk that starts at ``start`` resumes to give its first missing frame
+    ``first`` as the run before did: the last of that run's cold starts ``starts`` at or
+    before it (the chunk's start is one), or ``first`` itself when they are not known."""
+    if starts is None:
+        return first
+    return max([start, *(s for s in starts if start <= s <= first)])
+
+
 def plan_chunks(inputs: list[str], chunk_frames: int | None = None,
-                done: Iterable[tuple[str, int]] = frozenset()) -> list[Chunk]:
+                done: Iterable[tuple[str, int]] = frozenset(),
+                shot_starts: Iterable[tuple[str, int]] | None = None) -> list[Chunk]:
     """The chunks of a run, in input order.
 
     ``chunk_frames`` frames (or images of one folder) per chunk; None or 0: one chunk per video
     and per folder sequence. Frames in ``done`` (source, frame) are not calibrated again: a
-    chunk with every frame done is dropped, the others start at their first missing frame
-    (a cold start there) and stop after their last one, the done frames in between skipped.
+    chunk with every frame done is dropped, the others stop after their last missing frame.
+    A chunk starts at its first missing frame (a cold start there) or, given the frames where
+    the earlier run's tracker started cold (``shot_starts``, :func:`.shot_starts`), at the
+    start of the shot that was cut off, the done frames replayed and not returned: a resumed
+    run then gives the rows an uninterrupted one gives.
     """
     if chunk_frames is not None and chunk_frames < 0:
         raise ValueError(f"chunk_frames must be >= 0, got {chunk_frames}")
     step = chunk_frames or None
-    done_by_source: dict[str, set[int]] = {}
-    for source, index in done:
-        done_by_source.setdefault(source, set()).add(int(index))
+    done_by_source = _by_source(done)
+    starts_by_source = None if shot_starts is None else _by_source(shot_starts)
     chunks: list[Chunk] = []
     for group in sequences(expand_inputs(inputs)):
         if _is_video(group[0]):
             for path in group:
-                chunks.extend(_video_chunks(path, step, done_by_source.get(path, set())))
+                starts = None if starts_by_source is None else starts_by_source.get(path, set())
+                chunks.extend(_video_chunks(path, step, done_by_source.get(path, set()),
+                                            starts))
             continue
         for i in range(0, len(group), step or len(group)):
             piece = group[i:i + (step or len(group))]
             missing = [k for k, p in enumerate(piece) if 0 not in done_by_source.get(p, ())]
             if not missing:
                 continue
-            piece = piece[missing[0]:missing[-1] + 1]
+            cold = None if starts_by_source is None else {
+                k for k, p in enumerate(piece) if 0 in starts_by_source.get(p, ())}
+            piece = piece[_replay_from(missing[0], 0, cold):missing[-1] + 1]
             skip = frozenset((p, 0) for p in piece if 0 in done_by_source.get(p, ()))
             chunks.append(Chunk(tuple(piece), tuple(os.path.abspath(p) for p in piece), False,
                                 skip=skip, expected=len(missing)))
     return chunks
 
 
-def _video_chunks(path: str, step: int | None, done: set[int]) -> list[Chunk]:
+def _video_chunks(path: str, step: int | None, done: set[int],
+                  starts: set[int] | None) -> list[Chunk]:
     n = _video_length(path)
     out = []
     for start, stop in _bounds(n, step):
@@ -128,7 +152,7 @@ def _video_chunks(path: str, step: int | None, done: set[int]) -> list[Chunk]:
             # the last chunk reads to the end of the video if its last frame is missing (the
             # container's count may be short), else it stops after its last missing frame
             last_stop = None if stop is None and missing[-1] == n - 1 else missing[-1] + 1
-        first = missing[0]
+        first = _replay_from(missing[0], start, starts)
         between = (i for i in done if i >= first) if last_stop is None else \
             (i for i in range(first, last_stop) if i in done)
         skip = frozenset((path, i) for i in between)

@@ -2,12 +2,16 @@
 
 from __future__ import annotations
 
-from typing import Annotated
+import os
+import warnings
+from typing import Annotated, Any
 
 import typer
+from rich.markup import escape
 
 from .. import __version__
 from .calibrate import calibrate
+from .common import err_console
 from .courts import courts
 from .render import render
 from .simulate import simulate
@@ -33,6 +37,30 @@ def options(
                                           help="Print the version and exit.")] = False,
 ) -> None:
     """Sports-broadcast camera calibration from court points (Chen 2016)."""
+    quiet_libraries()
+
+
+def quiet_libraries() -> None:
+    """Keep the tool's output its own: FFmpeg's messages on a damaged video ("moov atom not
+    found"), OpenCV's and rerun's log lines and other libraries' Python warnings are left out
+    (each input's row and message say what went wrong); the library's own warnings (a viewer
+    that cannot start) are printed as one line, without the source line Python shows. Set
+    before the first video is opened, here and in the worker processes, which inherit the
+    environment; a value the user set is kept."""
+    os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")  # AV_LOG_QUIET
+    os.environ.setdefault("RUST_LOG", "error")  # rerun's SDK
+    warnings.showwarning = _show_warning
+    if "OPENCV_LOG_LEVEL" not in os.environ:
+        import cv2.utils.logging as cv_logging
+
+        cv_logging.setLogLevel(cv_logging.LOG_LEVEL_ERROR)
+
+
+def _show_warning(message: Warning | str, category: type[Warning], filename: str, lineno: int,
+                  file: Any = None, line: str | None = None) -> None:
+    """Print a warning of this package as ``warning: <message>``; drop other libraries'."""
+    if f"{os.sep}fivepoint_sports{os.sep}" in filename:
+        err_console.print(f"[yellow]warning: {escape(str(message))}[/]", highlight=False)
 
 
 for command in (solve, calibrate, courts, render, simulate):

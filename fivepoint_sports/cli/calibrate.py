@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import logging
 import os
 import signal
 import time
@@ -18,7 +19,13 @@ from ..batch.sources import MAX_PIXELS, expand_inputs
 from ..courts.loader import load_court
 from ..courts.model import Court
 from ..errors import CourtFileError
-from ..outputs.camera_csv import CsvSink, DamagedCsvError, done_frames, repair_camera_csv
+from ..outputs.camera_csv import (
+    CsvSink,
+    DamagedCsvError,
+    done_frames,
+    repair_camera_csv,
+    shot_starts,
+)
 from .common import check_not_an_input, check_output, console, err_console, fail, pixel_pair
 
 if TYPE_CHECKING:  # the run loop and what it writes are imported when a run starts
@@ -39,6 +46,12 @@ Resume = Annotated[bool, typer.Option(
     help="Continue an interrupted run: keep the CSV's rows and calibrate only the frames "
          "missing (and the inputs that were missing or unreadable: their new rows follow the "
          "old).")]
+Repair = Annotated[bool, typer.Option(
+    help="With --resume, a CSV with damaged rows (an unterminated quote, a row of other "
+         "fields) keeps its whole rows, a copy of it as it was beside it.")]
+Overwrite = Annotated[bool, typer.Option(
+    help="Replace an existing --csv (without it, or --resume, a run refuses one that holds "
+         "anything: its rows are kept).")]
 Track = Annotated[bool, typer.Option(help="Track from frame to frame within a clip (cold "
                                           "detection after cuts).")]
 FixedPosition = Annotated[bool, typer.Option(help="Within a shot, fix the camera's position "
@@ -70,9 +83,8 @@ def calibrate(
     csv_path: CsvPath,
     rrd: RrdPath = None,
     resume: Resume = False,
-    repair: Annotated[bool, typer.Option(
-        help="With --resume, a CSV with damaged rows (an unterminated quote, a row of other "
-             "fields) keeps its whole rows, a copy of it as it was beside it.")] = False,
+    repair: Repair = False,
+    overwrite: Overwrite = False,
     track: Track = True,
     fixed_position: FixedPosition = True,
     max_pixels: MaxPixels = MAX_PIXELS,
@@ -101,22 +113,15 @@ def calibrate(
     check_output(rrd, "--rrd")
     inputs = expand_inputs(inputs)  # folders listed once (plan_chunks keeps files as they are)
     check_not_an_input([("--csv", csv_path), ("--rrd", rrd)], inputs)
-    if debug_dir is not None and any(Path(i).resolve().parent == debug_dir.resolve()
-                                     for i in inputs):
-        raise fail(f"--debug-dir: {str(debug_dir)!r} holds inputs; its sheets "
-                   "(<name>.jpg) would overwrite them")
-    if repair and not resume:
-        raise fail("--repair goes with --resume")
-    done = _done_frames(csv_path, repair) if resume else frozenset()
-    if debug_dir is not None:
-        try:
-            debug_dir.mkdir(parents=True, exist_ok=True)
-        except OSError as exc:
-            raise fail(f"--debug-dir: cannot create {str(debug_dir)!r} ({exc.strerror})") from None
+    _check_existing_csv(csv_path, resume, repair, overwrite)
+    done, starts = _resumed(csv_path, repair) if resume else (frozenset(), None)
+    _make_debug_dir(debug_dir, inputs)
     parallel = scheduler is not None or workers != 1
     if parallel and chunk_frames is None:
         chunk_frames = DEFAULT_CHUNK_FRAMES
-    chunks = plan_chunks(inputs, chunk_frames, done)
+    # tracked, a shot cut off is replayed from its start: the rows of an uninterrupted run
+    chunks = plan_chunks(inputs, chunk_frames, done,
+                         starts if track and debug_dir is None else None)
     runner = _runner(workers, scheduler, len(chunks)) if parallel else None
     options = RunOptions(pp, track, fixed_position, debug_sheets=debug_dir is not None,
                          max_pixels=max_pixels)
@@ -171,21 +176,48 @@ def _terminate_as_interrupt() -> Iterator[None]:
         signal.signal(signal.SIGTERM, previous)
 
 
-def _done_frames(csv_path: Path, repair: bool = False) -> frozenset[tuple[str, int]]:
-    """The (source, frame) of ``csv_path``'s rows that ``--resume`` skips (none when the file
-    does not exist); a damaged file is refused, or with ``repair`` keeps its whole rows."""
+def _make_debug_dir(debug_dir: Path | None, inputs: list[str]) -> None:
+    """Create ``--debug-dir``; fail where it holds inputs (its sheets would overwrite them)."""
+    if debug_dir is None:
+        return
+    if any(Path(i).resolve().parent == debug_dir.resolve() for i in inputs):
+        raise fail(f"--debug-dir: {str(debug_dir)!r} holds inputs; its sheets "
+                   "(<name>.jpg) would overwrite them")
+    try:
+        debug_dir.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise fail(f"--debug-dir: cannot create {str(debug_dir)!r} ({exc.strerror})") from None
+
+
+def _check_existing_csv(csv_path: Path, resume: bool, repair: bool, overwrite: bool) -> None:
+    """Fail before any work where the options do not say what becomes of an existing CSV's
+    rows: kept (``--resume``, ``--repair`` with it) or replaced (``--overwrite``)."""
+    if repair and not resume:
+        raise fail("--repair goes with --resume")
+    if resume and overwrite:
+        raise fail("--resume keeps the CSV's rows, --overwrite replaces them: give one")
+    if not resume and not overwrite and csv_path.is_file() and csv_path.stat().st_size > 0:
+        raise fail(f"--csv: {str(csv_path)!r} exists; --resume goes on with its rows, "
+                   "--overwrite replaces it")
+
+
+def _resumed(csv_path: Path, repair: bool = False,
+             ) -> tuple[frozenset[tuple[str, int]], frozenset[tuple[str, int]] | None]:
+    """The (source, frame) of ``csv_path``'s rows that ``--resume`` skips and of its shots'
+    cold starts (none when the file does not exist); a damaged file is refused, or with
+    ``repair`` keeps its whole rows."""
     if not csv_path.exists():
-        return frozenset()
+        return frozenset(), frozenset()
     try:
         try:
-            return done_frames(csv_path)
+            return done_frames(csv_path), shot_starts(csv_path)
         except DamagedCsvError:
             if not repair:
                 raise
         copy, dropped = repair_camera_csv(csv_path)
         err_console.print(f"--repair: dropped {dropped} damaged row(s) of {csv_path} (the file "
                           f"as it was: {copy})")
-        return done_frames(csv_path)
+        return done_frames(csv_path), shot_starts(csv_path)
     except ValueError as exc:  # names the file
         raise fail(f"--resume: {exc}") from None
     except OSError as exc:
@@ -199,9 +231,13 @@ def _runner(workers: int, scheduler: str | None, n_chunks: int) -> Any:
     local = min(workers or os.cpu_count() or 1, max(n_chunks, 1))  # no idle processes
     runner = ParallelRunner(workers=local, scheduler=scheduler)
     try:
-        return runner.start()
+        runner.start()
     except ParallelError as exc:
         raise fail(str(exc)) from None
+    if scheduler is not None:  # its client's log lines (a lost scheduler) are ours to say
+        for handler in logging.getLogger("distributed").handlers:
+            handler.setLevel(logging.CRITICAL + 1)
+    return runner
 
 
 def _open_sinks(stack: ExitStack, csv_path: Path, resume: bool, rrd: Path | None, court: Court,

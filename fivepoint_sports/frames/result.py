@@ -15,6 +15,10 @@ from ..camera import Camera
 if TYPE_CHECKING:  # a batch's frame is only read here: frames does not depend on batch
     from ..batch.sources import Frame
 
+#: the ``method`` of a frame the tracker carried from the frame before (``tracked_fixed``: at
+#: its shot's fixed position); any other row's frame was calibrated cold
+TRACKED_METHODS = ("tracked", "tracked_fixed")
+
 
 @dataclass
 class FrameResult:

@@ -27,7 +27,7 @@ from ..register.model import ModelLines, model_lines
 from ..solve.refine import refine_point_to_line
 from .cold import calibrate_image
 from .line_fit import confirmed_keypoints, line_fit_std, residual_rms
-from .result import FrameResult
+from .result import TRACKED_METHODS, FrameResult
 from .working_size import at_working_size, to_frame_pixels
 
 #: searches (px) of the tracking refinement, wide to narrow
@@ -196,7 +196,7 @@ class Tracker:
             return None
         self._camera = cam
         self._fractions.append(fraction)
-        method = "tracked" if self._fixed is None else "tracked_fixed"
+        method = TRACKED_METHODS[0] if self._fixed is None else TRACKED_METHODS[1]
         if self.fix_position and self._fixed is None:
             self._centres.append(cam.centre)
             if len(self._centres) >= FIX_AFTER_FRAMES:

@@ -19,6 +19,7 @@ from typing import IO, TYPE_CHECKING, Any
 import numpy as np
 
 from ..camera import Camera
+from ..frames.result import TRACKED_METHODS
 from ..solve.covariance import STD_NAMES
 
 if TYPE_CHECKING:  # a record is only read here
@@ -254,6 +255,19 @@ def done_frames(path: str | Path) -> frozenset[tuple[str, int]]:
         raise DamagedCsvError(f"{path}: line {line}: {why} ({len(damaged)} damaged row(s); "
                               "--repair keeps the whole rows and a copy of the file)")
     return frozenset((r["source"], int(r["frame"])) for r in rows if is_done(r))
+
+
+def shot_starts(path: str | Path) -> frozenset[tuple[str, int]] | None:
+    """The (source, frame) of a camera CSV's whole rows whose frame the run's tracker did not
+    carry from the frame before (a cold start: after a cut, a lost track, at a chunk's start;
+    a resumed run replays a shot cut off from there); None for a file without the ``method``
+    column (an older version's), which cannot tell."""
+    rows = read_camera_csv(path)
+    if rows and "method" not in rows[0]:
+        return None
+    return frozenset((r["source"], int(r["frame"])) for r in rows
+                     if is_done(r) and r.get("method") is not None
+                     and r["method"] not in TRACKED_METHODS)
 
 
 class DamagedCsvError(ValueError):

@@ -5,9 +5,12 @@ inputs work as serially."""
 from __future__ import annotations
 
 import math
+import os
 import pickle
+import re
 import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -19,8 +22,8 @@ from fivepoint_sports.batch.plan import Chunk, plan_chunks
 from fivepoint_sports.batch.run import InOrder, RunOptions, run_batch, run_chunk
 from fivepoint_sports.cli import app
 from fivepoint_sports.courts.loader import load_court
-from fivepoint_sports.frames.result import FrameRecord
-from fivepoint_sports.outputs.camera_csv import camera_from_row, read_camera_csv
+from fivepoint_sports.frames.result import TRACKED_METHODS, FrameRecord
+from fivepoint_sports.outputs.camera_csv import camera_from_row, read_camera_csv, shot_starts
 from fivepoint_sports.synth.clip import render_clip
 
 FRAMES = 24
@@ -136,6 +139,17 @@ def test_plan_and_resume_recompute_exactly_the_deleted_rows(clips: list[Path],
         (first, 0, 2), (first, 13, 18), (second, 9, 10), (second, 23, None)]
     assert plan[1].skip == {(first, 15), (first, 16)}  # tracked through, not written again
     assert sum(c.expected for c in plan) == len(deleted)
+    # told where the run's shots started, each chunk replays its shot cut off from its start
+    starts = shot_starts(out)
+    assert {(first, 10), (second, 0), (second, 10), (second, 20)} <= starts  # (first, 0) gone
+    plan = plan_chunks([first, second], 10, done, starts)
+    replay = max(s for src, s in starts if src == first and 10 <= s <= 13)
+    assert [(c.sources[0], c.start, c.stop) for c in plan] == [
+        (first, 0, 2), (first, replay, 18), (second, max(
+            s for src, s in starts if src == second and s <= 9), 10), (second, max(
+                s for src, s in starts if src == second and 20 <= s <= 23), None)]
+    assert plan[1].skip == {(first, i) for i in range(replay, 18)} - deleted
+    assert sum(c.expected for c in plan) == len(deleted)
 
     code, output = calibrate(first, second, "--csv", out, "--workers", 2, "--chunk-frames", 10,
                              "--resume")
@@ -144,17 +158,26 @@ def test_plan_and_resume_recompute_exactly_the_deleted_rows(clips: list[Path],
     assert {(r["source"], int(r["frame"])) for r in rows[len(keep):]} == deleted
     resumed, original = rows_of(out), rows_of(parallel_csv)
     assert resumed.keys() == original.keys()
-    assert all(resumed[k]["status"] == "ok" for k in deleted)
-    # a chunk resumed from its own first frame is the same computation (elsewhere the
-    # tracker starts cold at the first missing frame)
-    assert_same_rows({k: resumed[k] for k in [(first, 0), (first, 1)]},
-                     {k: original[k] for k in [(first, 0), (first, 1)]})
-    for key in deleted:
-        assert float(resumed[key]["focal_px"]) == pytest.approx(
-            float(original[key]["focal_px"]), rel=0.02)
+    assert_same_rows({k: resumed[k] for k in original}, original)  # as if never stopped
     # nothing left to do
     code, output = calibrate(first, second, "--csv", out, "--workers", 2, "--resume")
     assert code == 0 and len(read_camera_csv(out)) == 2 * FRAMES
+
+
+def test_a_serial_run_stopped_in_a_shot_and_resumed_gives_the_uninterrupted_rows(
+        clips: list[Path], tmp_path: Path) -> None:
+    whole, cut = tmp_path / "whole.csv", tmp_path / "cut.csv"
+    code, output = calibrate(clips[1], "--csv", whole)
+    assert code == 0, output
+    rows = rows_of(whole)
+    methods = [rows[str(clips[1]), i]["method"] for i in range(FRAMES)]
+    assert methods.count("five_point") + methods.count("homography") < FRAMES // 2  # tracked
+    lines = whole.read_text().splitlines(keepends=True)
+    stop = next(i for i in range(13, FRAMES) if methods[i] in TRACKED_METHODS)
+    cut.write_text("".join(lines[:1 + stop]))  # killed within a shot, after frame stop - 1
+    code, output = calibrate(clips[1], "--csv", cut, "--resume")
+    assert code == 0, output
+    assert_same_rows(rows_of(cut), rows)
 
 
 def test_a_missing_input_gives_its_row_and_exit_code_1(clips: list[Path],
@@ -432,3 +455,42 @@ def test_workers_exit_when_their_parent_is_killed(clips: list[Path], tmp_path: P
     while time.monotonic() < deadline and any(alive(p) for p in children):
         time.sleep(0.2)
     assert not any(alive(p) for p in children)
+
+
+def test_a_dask_scheduler_that_dies_gives_one_message_and_keeps_the_rows(
+        clips: list[Path], tmp_path: Path) -> None:
+    pytest.importorskip("distributed")
+    import socket
+
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    address = f"tcp://127.0.0.1:{port}"
+    scheduler = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_scheduler",
+                                  "--port", str(port), "--no-dashboard"],
+                                 stderr=subprocess.DEVNULL)
+    worker = subprocess.Popen([sys.executable, "-m", "distributed.cli.dask_worker", address,
+                               "--nthreads", "1", "--no-dashboard"], stderr=subprocess.DEVNULL)
+    out = tmp_path / "c.csv"
+    try:
+        run = subprocess.Popen([sys.executable, "-m", "fivepoint_sports.cli", "calibrate",
+                                *map(str, clips), "--court", "tennis", "--csv", str(out),
+                                "--scheduler", address, "--chunk-frames", "2", "--quiet"],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                               env={**os.environ, "COLUMNS": "500"})
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and (not out.exists() or len(
+                out.read_text().splitlines()) < 5):
+            time.sleep(0.2)
+        scheduler.kill()
+        stdout, stderr = run.communicate(timeout=60)
+    finally:
+        for process in (scheduler, worker):
+            process.kill()
+            process.wait()
+    assert run.returncode == 1
+    (line,) = stderr.strip().splitlines()  # no traceback of the client's before it
+    assert re.fullmatch(rf"error: lost the Dask scheduler at {address} \(\w+\); every frame "
+                        rf"done is in {re.escape(str(out))} \(--resume goes on\)", line), line
+    rows = rows_of(out)
+    assert 4 <= len(rows) < 2 * FRAMES and all(r["status"] == "ok" for r in rows.values())

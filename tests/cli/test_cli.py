@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
-import json
 import csv
+import json
+import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import cv2
@@ -411,3 +414,53 @@ def test_resume_refuses_a_csv_damaged_in_the_middle_and_repair_keeps_its_whole_r
     assert all(r["status"] == "ok" and r["h33"] for r in rows)
     result = runner.invoke(app, [*args[:-1], "--repair"])
     assert result.exit_code == 1 and "--repair goes with --resume" in result.output
+
+
+def test_an_existing_csv_is_kept_unless_the_run_is_told_what_to_do_with_it(
+        tmp_path: Path) -> None:
+    out = tmp_path / "c.csv"
+    out.write_text("what an earlier run wrote\n")
+    args = ["calibrate", str(SAMPLE_FRAME), "--court", "soccer", "--csv", str(out), "--quiet"]
+    result = runner.invoke(app, args)
+    assert result.exit_code == 1 and "--overwrite replaces it" in result.output
+    assert out.read_text() == "what an earlier run wrote\n"
+    result = runner.invoke(app, [*args, "--resume", "--overwrite"])
+    assert result.exit_code == 1 and "give one" in result.output
+    result = runner.invoke(app, [*args, "--overwrite"])
+    assert result.exit_code == 0, result.output
+    assert [r["status"] for r in read_camera_csv(out)] == ["ok"]
+    out.write_text("")  # an empty file holds nothing to keep
+    assert runner.invoke(app, args).exit_code == 0
+
+
+def test_a_damaged_video_gives_our_message_only(tmp_path: Path) -> None:
+    clip = tmp_path / "clip.mp4"
+    writer = cv2.VideoWriter(str(clip), cv2.VideoWriter_fourcc(*"mp4v"), 25, (320, 180))
+    for i in range(20):
+        writer.write(np.full((180, 320, 3), 10 * i, np.uint8))
+    writer.release()
+    data = clip.read_bytes()
+    clip.write_bytes(data[:data.find(b"moov") - 4])  # the index gone: "moov atom not found"
+    out = tmp_path / "c.csv"
+    # FFmpeg writes to the process's stderr itself: a subprocess sees what a user sees
+    done = subprocess.run([sys.executable, "-m", "fivepoint_sports.cli", "calibrate", str(clip),
+                           "--court", "tennis", "--csv", str(out), "--quiet"],
+                          capture_output=True, text=True, timeout=120,
+                          env={**os.environ, "COLUMNS": "500"})
+    assert done.returncode == 1
+    assert done.stderr.strip().splitlines() == [f"{clip}: unreadable"], done.stderr
+    assert [r["status"] for r in read_camera_csv(out)] == ["unreadable"]
+
+
+def test_a_warning_of_the_tool_is_one_line_of_its_own(tmp_path: Path) -> None:
+    out = tmp_path / "c.csv"
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    done = subprocess.run([sys.executable, "-m", "fivepoint_sports.cli", "calibrate",
+                           str(SAMPLE_FRAME), "--court", "soccer", "--csv", str(out), "--rrd",
+                           str(tmp_path / "c.rrd"), "--spawn", "--quiet"],
+                          capture_output=True, text=True, timeout=120,
+                          env={**env, "COLUMNS": "500", "PATH": ""})
+    assert done.returncode == 0, done.stderr
+    assert done.stderr.strip().splitlines() == [
+        f"warning: rerun: cannot spawn a viewer (the `rerun` command is not on PATH); "
+        f"recording to {tmp_path / 'c.rrd'} only"], done.stderr
