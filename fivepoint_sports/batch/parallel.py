@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Iterator
+import time
+import uuid
+from collections.abc import Callable, Iterator
 from typing import Any, NamedTuple
 
 import cv2
@@ -11,7 +13,7 @@ import cv2
 from ..courts.model import Court
 from ..frames.result import FrameRecord
 from .plan import Chunk
-from .run import RunOptions, error_message, run_chunk
+from .run import RunOptions, error_message, stream_chunk
 
 
 class ParallelError(RuntimeError):
@@ -19,23 +21,33 @@ class ParallelError(RuntimeError):
 
 
 class ChunkOutcome(NamedTuple):
-    """A finished chunk: its position in the plan, its records and, where its calibration raised,
-    the error (the records are those of the frames before it)."""
+    """Records of a chunk as its worker sent them: its position in the plan, the records
+    (those done since the last), and whether the chunk is ``finished`` (then, where its
+    calibration raised, the error: the records were those of the frames before it)."""
 
     position: int
     chunk: Chunk
     records: list[FrameRecord]
     error: str | None = None
+    finished: bool = True
 
 
 #: how often (s) a worker looks whether the process that started it is still there
 PARENT_POLL_S = 1.0
+#: how long (s) the parent waits for a finished chunk's last records to come through
+RECORDS_WAIT_S = 30.0
+#: how long (s) the parent waits at most for news of a worker before it looks again
+POLL_S = 0.2
+
+_to_parent: Any = None  # a local worker process's queue of records to its parent
 
 
-def _init_worker() -> None:  # pragma: no cover - runs in the worker processes
+def _init_worker(to_parent: Any) -> None:  # pragma: no cover - runs in the worker processes
     import signal
     import threading
 
+    global _to_parent
+    _to_parent = to_parent
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the parent handles Ctrl-C and stops us
     cv2.setNumThreads(1)  # one process per core
     parent = os.getppid()
@@ -50,6 +62,22 @@ def _exit_with_parent(parent: int) -> None:  # pragma: no cover - runs in the wo
     while os.getppid() == parent:
         time.sleep(PARENT_POLL_S)
     os._exit(1)
+
+
+def _stream_to_parent(position: int, chunk: Chunk, court: Court | str,
+                      options: RunOptions) -> tuple[int, str | None]:  # pragma: no cover
+    """A local worker's task: the chunk's records sent to the parent as they are done."""
+    return stream_chunk(chunk, court, options,
+                        lambda records: _to_parent.put((position, records)))
+
+
+def _stream_to_queue(position: int, chunk: Chunk, court: Court | str, options: RunOptions,
+                     queue_name: str) -> tuple[int, str | None]:  # pragma: no cover
+    """A Dask worker's task: the chunk's records put on the run's queue as they are done."""
+    import distributed
+
+    queue = distributed.Queue(queue_name)
+    return stream_chunk(chunk, court, options, lambda records: queue.put((position, records)))
 
 
 class ParallelRunner:
@@ -75,6 +103,7 @@ class ParallelRunner:
         self._pool: Any = None
         self._client: Any = None
         self._futures: set[Any] = set()  # submitted, not yet yielded
+        self._records: Any = None  # the local workers' queue of records
 
     def start(self) -> ParallelRunner:
         if self._pool is not None or self._client is not None:
@@ -83,9 +112,11 @@ class ParallelRunner:
             import multiprocessing
             from concurrent.futures import ProcessPoolExecutor
 
-            self._pool = ProcessPoolExecutor(self.workers,
-                                             mp_context=multiprocessing.get_context("spawn"),
-                                             initializer=_init_worker)
+            context = multiprocessing.get_context("spawn")
+            self._records = context.Queue()
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=context,
+                                             initializer=_init_worker,
+                                             initargs=(self._records,))
             return self
         try:
             import distributed
@@ -108,33 +139,71 @@ class ParallelRunner:
 
     def run(self, chunks: list[Chunk], court: Court | str, options: RunOptions | None = None,
             ) -> Iterator[ChunkOutcome]:
-        """Submit every chunk, yield each as it completes. A chunk whose calibration raised
-        comes with ``error`` and the records of its frames before it (the others stay undone: a
-        resumed run does them)."""
+        """Submit every chunk; yield its records as its worker sends them (every
+        :data:`~fivepoint_sports.batch.run.STREAM_EVERY_S` seconds), any chunk's in any
+        order, and a last outcome, ``finished``, once all have come. A chunk whose
+        calibration raised comes with ``error`` (its records were those of the frames before
+        it; the others stay undone: a resumed run does them)."""
         self.start()
         options = options or RunOptions()
         if self._client is not None:
             yield from self._run_dask(chunks, court, options)
             return
-        from concurrent.futures import as_completed
+        from concurrent.futures import FIRST_COMPLETED, wait
         from concurrent.futures.process import BrokenProcessPool
+        from queue import Empty
 
-        position = {}
-        for i, chunk in enumerate(chunks):
-            fut = self._pool.submit(run_chunk, chunk, court, options)
-            position[fut] = i
-            self._futures.add(fut)
-        for fut in as_completed(position):
-            i = position.pop(fut)
-            self._futures.discard(fut)  # its records are the caller's now
+        def done_tasks(pending: dict[Any, int]) -> set[Any]:
+            return wait(pending, timeout=POLL_S, return_when=FIRST_COMPLETED).done
+
+        def records_sent() -> list[tuple[int, list[FrameRecord]]]:
+            out = []
             try:
-                records, error = fut.result()
+                while True:
+                    out.append(self._records.get_nowait())
+            except Empty:
+                return out
+
+        def outcome(fut: Any) -> tuple[int, str | None]:
+            try:
+                return fut.result()
             except BrokenProcessPool as exc:
                 raise ParallelError(f"a worker process died ({exc})") from None
             except Exception as exc:  # the task could not run or return (a pickling error)
-                yield ChunkOutcome(i, chunks[i], [], error_message(exc))
-                continue
-            yield ChunkOutcome(i, chunks[i], records, error)
+                return 0, error_message(exc)
+
+        pending = {self._pool.submit(_stream_to_parent, i, chunk, court, options): i
+                   for i, chunk in enumerate(chunks)}
+        yield from self._collect(chunks, pending, done_tasks, records_sent, outcome)
+
+    def _collect(self, chunks: list[Chunk], pending: dict[Any, int],
+                 done_tasks: Callable[[dict[Any, int]], set[Any]],
+                 records_sent: Callable[[], list[tuple[int, list[FrameRecord]]]],
+                 outcome: Callable[[Any], tuple[int, str | None]]) -> Iterator[ChunkOutcome]:
+        """The run's outcomes from its tasks ``pending`` (future: chunk position): the records
+        sent as they come, and each chunk's last once its task is done and every record it
+        sent has come (a task's result can overtake its last records)."""
+        self._futures.update(pending)
+        received = [0] * len(chunks)
+        finished: dict[int, tuple[int, str | None, float]] = {}  # position: sent, error, when
+        while pending or finished:
+            for fut in done_tasks(pending) if pending else ():
+                i = pending.pop(fut)
+                self._futures.discard(fut)
+                sent, error = outcome(fut)
+                finished[i] = (sent, error, time.monotonic())
+            for i, records in records_sent():
+                received[i] += len(records)
+                yield ChunkOutcome(i, chunks[i], list(records), finished=False)
+            for i, (sent, error, when) in list(finished.items()):
+                late = time.monotonic() - when > RECORDS_WAIT_S
+                if received[i] >= sent or late:
+                    del finished[i]
+                    if late:
+                        error = f"{sent - received[i]} of its records were lost on the way"
+                    yield ChunkOutcome(i, chunks[i], [], error)
+            if finished and not pending:
+                time.sleep(POLL_S / 10)  # the last records are on their way
 
     def _run_dask(self, chunks: list[Chunk], court: Court | str,
                   options: RunOptions) -> Iterator[ChunkOutcome]:
@@ -142,26 +211,43 @@ class ParallelRunner:
 
         client = self._client
         court_data = client.scatter(court, broadcast=True, hash=False)
-        position, futures = {}, []
-        for i, chunk in enumerate(chunks):
-            fut = client.submit(run_chunk, chunk, court_data, options, pure=False)
-            position[fut.key] = i
-            futures.append(fut)
-        self._futures.update(futures)
-        for fut in distributed.as_completed(futures):
-            i = position[fut.key]
-            self._futures.discard(fut)
+        queue_name = f"fivepoint-records-{uuid.uuid4().hex}"
+        queue = distributed.Queue(queue_name, client=client)
+
+        def lost(exc: BaseException) -> ParallelError:
+            return ParallelError(f"lost the Dask scheduler at {self.scheduler} "
+                                 f"({type(exc).__name__})")
+
+        def done_tasks(pending: dict[Any, int]) -> set[Any]:
             try:
-                records, error = fut.result()
+                return distributed.wait(list(pending), timeout=POLL_S,
+                                        return_when="FIRST_COMPLETED").done
+            except TimeoutError:
+                return set()
+            except Exception as exc:
+                if client.status != "running":
+                    raise lost(exc) from None
+                return {fut for fut in pending if fut.done()}
+
+        def records_sent() -> list[tuple[int, list[FrameRecord]]]:
+            try:
+                return queue.get(batch=True) if queue.qsize() else []
+            except Exception as exc:  # the scheduler is gone
+                raise lost(exc) from None
+
+        def outcome(fut: Any) -> tuple[int, str | None]:
+            try:
+                return fut.result()
             except Exception as exc:  # KilledWorker, a lost connection, ...
                 if client.status != "running":  # the scheduler is gone: no chunk can finish
-                    raise ParallelError(f"lost the Dask scheduler at {self.scheduler} "
-                                        f"({type(exc).__name__})") from None
-                yield ChunkOutcome(i, chunks[i], [], error_message(exc))
-                continue
+                    raise lost(exc) from None
+                return 0, error_message(exc)
             finally:
                 fut.release()
-            yield ChunkOutcome(i, chunks[i], records, error)
+
+        pending = {client.submit(_stream_to_queue, i, chunk, court_data, options, queue_name,
+                                 pure=False): i for i, chunk in enumerate(chunks)}
+        yield from self._collect(chunks, pending, done_tasks, records_sent, outcome)
 
     def close(self, abort: bool = False) -> None:
         """Shut down; with ``abort``, first cancel the chunks not done and stop the workers."""

@@ -4,11 +4,13 @@ frames, and the one run loop (:func:`run_batch`) that feeds every output, here o
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+import math
+import time
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import closing
 from dataclasses import dataclass, replace
 from pathlib import Path
-from typing import TYPE_CHECKING, Protocol
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
@@ -116,29 +118,62 @@ def chunk_records(chunk: Chunk, court: Court, options: RunOptions = RunOptions()
         yield record, frame.image
 
 
-def run_chunk(chunk: Chunk, court: Court | str, options: RunOptions = RunOptions(),
-              ) -> tuple[list[FrameRecord], str | None]:
-    """Calibrate one chunk (a worker's task): the records of its frames in order and, where its
-    calibration raised, the error (the records are then those of the frames before it).
-    ``court`` is a Court (it pickles) or a court name / YAML path."""
-    records: list[FrameRecord] = []
+#: how often (s) a parallel task sends the records it has done (and at its end)
+STREAM_EVERY_S = 1.0
+
+
+def stream_chunk(chunk: Chunk, court: Court | str, options: RunOptions,
+                 send: Callable[[list[FrameRecord]], Any],
+                 every_s: float = STREAM_EVERY_S) -> tuple[int, str | None]:
+    """Calibrate one chunk (a worker's task), handing its records to ``send`` in order, in
+    batches: those done every ``every_s`` seconds, the rest at its end. Returns how many it
+    sent and, where its calibration raised, the error (the records sent are then those of the
+    frames before it). ``court`` is a Court (it pickles) or a court name / YAML path."""
+    batch: list[FrameRecord] = []
+    sent, error, last = 0, None, time.monotonic()
     try:
         if not isinstance(court, Court):
             court = load_court(court)
         with closing(chunk_records(chunk, court, options)) as chunk_iter:
-            records.extend(record for record, _ in chunk_iter)
+            for record, _ in chunk_iter:
+                batch.append(record)
+                if time.monotonic() - last >= every_s:
+                    send(batch)
+                    sent, batch, last = sent + len(batch), [], time.monotonic()
     except Exception as exc:
-        return records, error_message(exc)
-    return records, None
+        error = error_message(exc)
+    if batch:
+        send(batch)
+    return sent + len(batch), error
+
+
+def run_chunk(chunk: Chunk, court: Court | str, options: RunOptions = RunOptions(),
+              ) -> tuple[list[FrameRecord], str | None]:
+    """Calibrate one chunk at once: the records of its frames in order and, where its
+    calibration raised, the error (the records are then those of the frames before it)."""
+    records: list[FrameRecord] = []
+    _, error = stream_chunk(chunk, court, options, records.extend, every_s=math.inf)
+    return records, error
 
 
 class FrameSink(Protocol):
     """An output of a run (the CSV, the recording, the debug sheets, a progress display): it
     gets every record in plan order, with the frame's image when the run has it. A record with
     ``error`` set (an input that gave no frame) comes too: each sink decides what it writes of
-    it."""
+    it. A sink that sets ``streams`` (see :class:`StreamingSink`) gets the records of a
+    parallel run as they are done instead."""
 
     def write(self, record: FrameRecord, image: np.ndarray | None = None) -> None: ...
+
+
+class StreamingSink(FrameSink, Protocol):
+    """A sink that takes a parallel run's records in any order, as they are done (so that a
+    run killed outright has lost nothing written), and is told their plan order once the run
+    ends or stops (:meth:`put_in_plan_order`, with every (source, frame) written, in order)."""
+
+    streams: bool
+
+    def put_in_plan_order(self, keys: list[tuple[str, int]]) -> None: ...
 
 
 class OnChunkFailure(Protocol):
@@ -160,8 +195,11 @@ def run_batch(chunks: list[Chunk], court: Court, sinks: Sequence[FrameSink], *,
 
     Without ``runner`` the chunks are calibrated here, one after the other, and the sinks get
     each frame's image too; with one (:class:`~fivepoint_sports.batch.parallel.ParallelRunner`,
-    local processes or a Dask cluster) the chunks finish in any order and their records are
-    held until those before them are written (without images).
+    local processes or a Dask cluster) the chunks finish in any order, their records coming
+    as the workers send them (every :data:`STREAM_EVERY_S` seconds) without images: a sink
+    that streams (:class:`StreamingSink`: the CSV) writes them at once and is told their plan
+    order when the run ends or stops, the others get them in plan order, those of a chunk
+    held while one before it is unfinished.
 
     A chunk whose calibration raises is reported to ``on_failure`` as it fails (in a parallel
     run before the records of the chunks ahead of it are written) and the run goes on; the
@@ -192,17 +230,28 @@ def run_batch(chunks: list[Chunk], court: Court, sinks: Sequence[FrameSink], *,
                 if on_failure is not None:
                     on_failure(chunk, error)
         return failures
-    in_order = InOrder()
+    streaming = [sink for sink in sinks if getattr(sink, "streams", False)]
+    streamed, ordered = _Writer(streaming), _Writer([s for s in sinks if s not in streaming])
+    in_order, keys = InOrder(), {}  # keys: (source, frame) of each chunk's records so far
     try:
         for outcome in runner.run(chunks, court, options):
-            if outcome.error is not None:
+            if outcome.finished and outcome.error is not None:
                 failures += 1
                 if on_failure is not None:
                     on_failure(outcome.chunk, outcome.error)
-            writer.write_all(in_order.add(outcome.position, outcome.records))
+            keys.setdefault(outcome.position, []).extend((r.source, r.frame)
+                                                         for r in outcome.records)
+            release = in_order.add(outcome.position, outcome.records, outcome.finished)
+            try:
+                streamed.write_all(outcome.records)
+            finally:
+                ordered.write_all(release)
     except BaseException:
-        writer.write_all(in_order.rest(), after_error=True)
+        streamed.write_all([], after_error=True)
+        ordered.write_all(in_order.rest(), after_error=True)
+        streamed.put_in_plan_order(keys, after_error=True)
         raise
+    streamed.put_in_plan_order(keys)
     return failures
 
 
@@ -228,6 +277,21 @@ class _Writer:
         if error is not None:
             raise error
 
+    def put_in_plan_order(self, keys: dict[int, list[tuple[str, int]]],
+                          after_error: bool = False) -> None:
+        """Tell the (streaming) sinks the plan order of what they were given: ``keys`` the
+        (source, frame) of each chunk's records by the chunk's position."""
+        order = [key for position in sorted(keys) for key in keys[position]]
+        for k, sink in enumerate(self.sinks):
+            if k in self.failed:
+                continue
+            try:
+                sink.put_in_plan_order(order)  # type: ignore[attr-defined]
+            except Exception:
+                self.failed.add(k)
+                if not after_error:
+                    raise
+
     def write_all(self, records: list[FrameRecord], after_error: bool = False) -> None:
         """Write ``records`` in order; a sink's error stops it there, the rest kept in
         :attr:`unwritten` for :meth:`write_all` ``after_error`` (the way out of a stopped run,
@@ -244,23 +308,31 @@ class _Writer:
 
 
 class InOrder:
-    """Releases the chunks' records in plan order as they arrive in any order."""
+    """Releases the chunks' records (or anything else per record) in plan order as they
+    arrive in any order: a chunk's as they come while every chunk before it is finished, the
+    others held until then."""
 
     def __init__(self) -> None:
         self._next = 0
-        self._held: dict[int, list[FrameRecord]] = {}
+        self._held: dict[int, list[Any]] = {}
+        self._finished: set[int] = set()
 
-    def add(self, position: int, records: list[FrameRecord]) -> list[FrameRecord]:
-        """The records of the chunk at ``position`` in the plan, and those held for it: the
-        ones that may go out now."""
-        self._held[position] = records
-        out: list[FrameRecord] = []
+    def add(self, position: int, records: list[Any], finished: bool = True) -> list[Any]:
+        """Records of the chunk at ``position`` in the plan (``finished``: its last), and
+        those held for them: the ones that may go out now."""
+        self._held.setdefault(position, []).extend(records)
+        if finished:
+            self._finished.add(position)
+        out: list[Any] = []
         while self._next in self._held:
             out.extend(self._held.pop(self._next))
+            if self._next not in self._finished:
+                self._held[self._next] = []  # more to come
+                break
             self._next += 1
         return out
 
-    def rest(self) -> list[FrameRecord]:
+    def rest(self) -> list[Any]:
         """The records still held (chunks done after one that is not), in plan order: for a
         run that stops."""
         out = [record for position in sorted(self._held) for record in self._held[position]]

@@ -49,6 +49,9 @@ def quiet_libraries() -> None:
     environment; a value the user set is kept."""
     os.environ.setdefault("OPENCV_FFMPEG_LOGLEVEL", "-8")  # AV_LOG_QUIET
     os.environ.setdefault("RUST_LOG", "error")  # rerun's SDK
+    # the resource tracker of --workers, which outlives a parent killed outright, counts the
+    # queues' semaphores it frees: its words, not ours
+    os.environ.setdefault("PYTHONWARNINGS", "ignore:resource_tracker:UserWarning")
     warnings.showwarning = _show_warning
     if "OPENCV_LOG_LEVEL" not in os.environ:
         import cv2.utils.logging as cv_logging

@@ -311,6 +311,12 @@ class _Progress:
         self._bar.update(self._task, advance=1,
                          fps=self._done / elapsed if elapsed > 0 else 0.0)
 
+    #: counts and the bar take the records of a parallel run as they come
+    streams = True
+
+    def put_in_plan_order(self, keys: list[tuple[str, int]]) -> None:
+        """Nothing to reorder."""
+
     def chunk_failed(self, chunk: Chunk, message: str) -> None:
         err_console.print(f"[red]{escape(chunk.label)} failed: {escape(message)}[/]")
 

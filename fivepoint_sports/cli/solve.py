@@ -94,7 +94,7 @@ def load_points_file(path: Path, court_override: str | None = None,
     try:
         doc = read_yaml(path.read_text())
     except yaml.YAMLError as exc:
-        raise ValueError(f"{path}: not valid YAML ({exc})") from None
+        raise ValueError(f"{path}: not valid YAML: {exc}") from None
     except UnicodeDecodeError:
         raise ValueError(f"{path}: not a text file (not UTF-8)") from None
     if not isinstance(doc, dict):

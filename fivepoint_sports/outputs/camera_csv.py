@@ -12,6 +12,7 @@ import re
 import shutil
 import time
 from collections.abc import Iterable, Mapping
+from itertools import accumulate
 from pathlib import Path
 from types import TracebackType
 from typing import IO, TYPE_CHECKING, Any
@@ -97,6 +98,7 @@ class CameraCsvWriter:
         self._file: IO[str] | None = None
         self._writer: Any = None
         self._synced = 0.0
+        self._spans: list[tuple[tuple[str, int], int, int]] = []  # this session's rows
 
     def __enter__(self) -> CameraCsvWriter:
         if self._append:
@@ -125,8 +127,41 @@ class CameraCsvWriter:
         else:
             extra = {k: v for k, v in extra.items() if k not in CSV_COLUMNS}
         row.update(extra)
+        start = self._file.tell()  # type: ignore[union-attr]
         self._writer.writerow({k: _fmt(v) for k, v in row.items()})
         self._flush()
+        self._spans.append(((source, int(frame)), start, self._file.tell()))  # type: ignore
+
+    def put_in_order(self, keys: Iterable[tuple[str, int]]) -> None:
+        """Rewrite the rows written since the file was opened in the order of ``keys``
+        (source, frame): rows written as they were done, in any order, take a run's order at
+        its end (rows not listed follow, as they were). The file is replaced whole (a copy
+        written, synced, renamed over it): killed meanwhile, it holds every row, in one order
+        or the other."""
+        if self._file is None or len(self._spans) < 2:
+            return
+        rank = {key: k for k, key in enumerate(keys)}
+        order = sorted(range(len(self._spans)),
+                       key=lambda i: (rank.get(self._spans[i][0], len(rank)), i))
+        if order == sorted(order):
+            return
+        self._flush(sync=True)
+        data = self.path.read_bytes()
+        first = self._spans[0][1]
+        rows = [data[self._spans[i][1]:self._spans[i][2]] for i in order]
+        tmp = self.path.with_name(f".{self.path.name}.reordered")
+        with open(tmp, "wb") as fh:
+            fh.write(data[:first])
+            fh.write(b"".join(rows))
+            fh.write(data[self._spans[-1][2]:])
+            fh.flush()
+            os.fsync(fh.fileno())
+        self._file.close()
+        os.replace(tmp, self.path)
+        self._file = open(self.path, "a", newline="")  # noqa: SIM115
+        self._writer = csv.DictWriter(self._file, fieldnames=self.columns, extrasaction="ignore")
+        ends = list(accumulate((len(r) for r in rows), initial=first))
+        self._spans = [(self._spans[i][0], a, b) for i, a, b in zip(order, ends, ends[1:])]
 
     def _flush(self, sync: bool = False) -> None:
         assert self._file is not None
@@ -232,8 +267,15 @@ class CsvSink:
         """The run's columns the file has not (an older version's file appended to)."""
         return [c for c in RUN_COLUMNS if c not in self._writer.columns]
 
+    #: a parallel run's records are written as they are done, in any order (nothing is held
+    #: back from the file), and put in plan order at the run's end
+    streams = True
+
     def write(self, record: FrameRecord, image: np.ndarray | None = None) -> None:
         self._writer.write(**record_fields(record))
+
+    def put_in_plan_order(self, keys: list[tuple[str, int]]) -> None:
+        self._writer.put_in_order(keys)
 
 
 def is_done(row: Mapping[str, str | None]) -> bool:

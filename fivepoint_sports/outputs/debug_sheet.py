@@ -122,8 +122,14 @@ class DebugSheets:
     """The debug sheets of a run, as a sink of its records: each record's ``debug_sheet``
     written to ``folder/<stem>[_<frame>].jpg``; an OSError where one cannot be written."""
 
+    #: a sheet per file: a parallel run's are written as they come, in any order
+    streams = True
+
     def __init__(self, folder: str | Path) -> None:
         self.folder = Path(folder)
+
+    def put_in_plan_order(self, keys: list[tuple[str, int]]) -> None:
+        """Nothing to do: the sheets are files of their own."""
 
     def path(self, source: str, frame: int) -> Path:
         """Where the sheet of ``frame`` of ``source`` goes."""

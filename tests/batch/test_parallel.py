@@ -11,6 +11,7 @@ import re
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +24,13 @@ from fivepoint_sports.batch.run import InOrder, RunOptions, run_batch, run_chunk
 from fivepoint_sports.cli import app
 from fivepoint_sports.courts.loader import load_court
 from fivepoint_sports.frames.result import TRACKED_METHODS, FrameRecord
-from fivepoint_sports.outputs.camera_csv import camera_from_row, read_camera_csv, shot_starts
+from fivepoint_sports.outputs.camera_csv import (
+    CsvSink,
+    camera_from_row,
+    damaged_rows,
+    read_camera_csv,
+    shot_starts,
+)
 from fivepoint_sports.synth.clip import render_clip
 
 FRAMES = 24
@@ -258,10 +265,14 @@ def test_a_failing_task_is_reported_and_the_others_go_on(clips: list[Path]) -> N
     chunks = plan_chunks([str(clips[0])], 12)
     with parallel.ParallelRunner(workers=1) as pool:
         outcomes = list(pool.run([chunks[0]], "no_such_court"))
-        assert len(outcomes) == 1 and outcomes[0].records == []
+        assert len(outcomes) == 1 and outcomes[0].records == [] and outcomes[0].finished
         assert "no_such_court" in outcomes[0].error
-        (good,) = pool.run([Chunk(chunks[1].sources, chunks[1].files, True, 12, 14)], "tennis")
-    assert good.error is None and [r.frame for r in good.records] == [12, 13]
+        outcomes = list(pool.run([Chunk(chunks[1].sources, chunks[1].files, True, 12, 14)],
+                                 "tennis"))
+    # the records as the worker sent them, then the chunk's end
+    assert [o.finished for o in outcomes] == [False] * (len(outcomes) - 1) + [True]
+    assert outcomes[-1].error is None
+    assert [r.frame for o in outcomes for r in o.records] == [12, 13]
 
 
 def test_the_command_reports_a_failed_chunk_and_exits_1(clips: list[Path], tmp_path: Path,
@@ -324,6 +335,51 @@ def test_the_run_loop_writes_in_plan_order_and_keeps_what_it_holds_when_stopped(
     with pytest.raises(KeyboardInterrupt):
         run_batch(CHUNKS, court, [sink], runner=Scripted([2, 0], interrupt=True))  # type: ignore
     assert [s for s, _, _ in sink.got] == ["clip0.mp4"] * 2 + ["clip2.mp4"] * 2
+
+
+class Streamed:
+    """A runner whose workers send their chunks' records in pieces, chunk 1's first; the test
+    looks at the sinks between pieces (``check``), and it may be interrupted at the end."""
+
+    def __init__(self, check: Callable[[int], None], interrupt: bool = False) -> None:
+        self.check, self.interrupt = check, interrupt
+
+    def run(self, chunks, court, options=None):  # type: ignore[no-untyped-def]
+        pieces = [(1, range(0, 2), False), (0, range(0, 1), False), (1, range(2, 3), True),
+                  (0, range(1, 2), not self.interrupt)]
+        for k, (i, frames, finished) in enumerate(pieces):
+            yield parallel.ChunkOutcome(i, chunks[i], records(chunks[i].sources[0], frames),
+                                        finished=finished)
+            self.check(k)
+        if self.interrupt:
+            raise KeyboardInterrupt
+
+
+def test_the_csv_takes_records_as_they_come_and_ends_in_plan_order(tmp_path: Path) -> None:
+    court, out = load_court("tennis"), tmp_path / "c.csv"
+    plan_order = [("clip0.mp4", 0), ("clip0.mp4", 1), ("clip1.mp4", 0), ("clip1.mp4", 1),
+                  ("clip1.mp4", 2)]
+
+    def in_csv() -> list[tuple[str, int]]:
+        return [(r["source"], int(r["frame"])) for r in read_camera_csv(out)]
+
+    def check(k: int) -> None:  # after each piece: the CSV has it, the recording waits
+        assert in_csv() == [plan_order[i] for i in [2, 3, 0, 4, 1][:[2, 3, 4, 5][k]]]
+        held = plan_order[:2] if interrupt else plan_order  # chunk 1 waits for chunk 0's end
+        assert [(s, f) for s, f, _ in ordered.got] == [[], plan_order[:1], plan_order[:1],
+                                                       held][k]
+
+    for interrupt in (False, True):
+        ordered = Sink()  # a sink of plan order only, as the recording is
+        with CsvSink(out) as csv_sink:
+            try:
+                run_batch(CHUNKS[:2], court, [csv_sink, ordered],
+                          runner=Streamed(check, interrupt))  # type: ignore[arg-type]
+            except KeyboardInterrupt:
+                assert interrupt
+        assert in_csv() == plan_order  # stopped or not, the rows end in plan order
+        assert [(s, f) for s, f, _ in ordered.got] == plan_order
+        assert damaged_rows(out) == []
 
 
 class Failing(Sink):
@@ -457,6 +513,23 @@ def test_workers_exit_when_their_parent_is_killed(clips: list[Path], tmp_path: P
     assert not any(alive(p) for p in children)
 
 
+def test_a_parallel_run_writes_rows_as_they_are_done_and_a_kill_loses_none(
+        clips: list[Path], tmp_path: Path) -> None:
+    out = tmp_path / "cams.csv"
+    args = [sys.executable, "-m", "fivepoint_sports.cli", "calibrate", *map(str, clips),
+            "--court", "tennis", "--csv", str(out), "--no-track", "--workers", "2", "--quiet"]
+    proc = subprocess.Popen(args, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    _started(out, 2, proc)  # each clip is one chunk: rows before either is finished
+    proc.kill()
+    proc.wait()
+    assert damaged_rows(out) == []
+    rows = rows_of(out)
+    assert 2 <= len(rows) and all(sum(s == str(c) for s, _ in rows) < FRAMES for c in clips)
+    done = subprocess.run([*args, "--resume"], capture_output=True, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert sorted(rows_of(out)) == sorted((str(c), i) for c in clips for i in range(FRAMES))
+
+
 def test_a_dask_scheduler_that_dies_gives_one_message_and_keeps_the_rows(
         clips: list[Path], tmp_path: Path) -> None:
     pytest.importorskip("distributed")
@@ -488,8 +561,8 @@ def test_a_dask_scheduler_that_dies_gives_one_message_and_keeps_the_rows(
         for process in (scheduler, worker):
             process.kill()
             process.wait()
-    assert run.returncode == 1
-    (line,) = stderr.strip().splitlines()  # no traceback of the client's before it
+    assert run.returncode == 1 and len(stderr.strip().splitlines()) == 1, stderr
+    (line,) = stderr.strip().splitlines() or [stderr]  # no traceback of the client's before it
     assert re.fullmatch(rf"error: lost the Dask scheduler at {address} \(\w+\); every frame "
                         rf"done is in {re.escape(str(out))} \(--resume goes on\)", line), line
     rows = rows_of(out)
