@@ -111,6 +111,47 @@ def rodrigues(delta: np.ndarray) -> np.ndarray:
     ])
 
 
+def radial_factor(ab: np.ndarray, k1: float, k2: float) -> np.ndarray:
+    """``1 + k1 r^2 + k2 r^4`` of normalised points ``ab`` (N, 2): the lens' scaling of each
+    point's distance from the principal point."""
+    r2 = np.einsum("ij,ij->i", ab, ab)
+    return 1.0 + r2 * (k1 + k2 * r2)
+
+
+def fold_radius2(k1: float, k2: float) -> float:
+    """The squared normalised radius where the lens' image radius stops growing (the first
+    positive root of ``1 + 3 k1 s + 5 k2 s^2``; inf for a lens that never folds): beyond it
+    the polynomial model folds back and means nothing."""
+    a, b = 5.0 * k2, 3.0 * k1  # a s^2 + b s + 1 = 0, solved stably (a may be tiny or 0)
+    disc = b * b - 4.0 * a
+    if disc < 0 or (a == 0.0 and b == 0.0):
+        return math.inf
+    q = -0.5 * (b + math.copysign(math.sqrt(disc), b))
+    roots = [1.0 / q if q != 0.0 else math.inf, q / a if a != 0.0 else math.inf]
+    return min((r for r in roots if r > 0), default=math.inf)
+
+
+def undistort_radius(rd: Any, k1: float, k2: float, iterations: int = 20) -> np.ndarray:
+    """The undistorted normalised radius ``ru`` with ``ru (1 + k1 ru^2 + k2 ru^4) = rd``, by
+    Newton's method from ``ru = rd`` (vectorised); NaN where there is none on the branch
+    that starts at 0 (a strong barrel lens folds back beyond its largest image radius)."""
+    rd = np.asarray(rd, dtype=float)
+    ru = rd.copy()
+    for _ in range(iterations):
+        r2 = ru * ru
+        g = ru * (1.0 + r2 * (k1 + k2 * r2)) - rd
+        dg = 1.0 + r2 * (3.0 * k1 + 5.0 * k2 * r2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            step = g / dg
+        ru = ru - step
+        if np.all(np.abs(step[np.isfinite(step)]) < 1e-15):
+            break
+    r2 = ru * ru
+    bad = ~np.isfinite(ru) | (ru < 0) | (1.0 + r2 * (3.0 * k1 + 5.0 * k2 * r2) <= 0) | (
+        np.abs(ru * (1.0 + r2 * (k1 + k2 * r2)) - rd) > 1e-9 * np.maximum(rd, 1.0))
+    return np.where(bad, np.nan, ru)
+
+
 @dataclass(frozen=True, eq=False)
 class Camera:
     """A calibrated broadcast camera.
@@ -128,6 +169,11 @@ class Camera:
     rms_px, covariance :
         Set by :func:`fivepoint_sports.refine`: reprojection RMS over the points used, and the
         7 x 7 covariance of (f, rotation vector (rad, a left perturbation of R), C).
+    k1, k2 : float
+        Radial lens distortion on normalised coordinates (CONVENTIONS.md, OpenCV's model with
+        ``distCoeffs = [k1, k2, 0, 0]``): :meth:`project` distorts, :meth:`undistort` and
+        :meth:`backproject_to_ground` undo it; :attr:`homography` maps to undistorted pixels.
+        0 and 0: a pinhole.
     """
 
     focal_px: float
@@ -136,6 +182,8 @@ class Camera:
     principal_point: np.ndarray
     rms_px: float | None = None
     covariance: np.ndarray | None = field(default=None, repr=False)
+    k1: float = 0.0
+    k2: float = 0.0
 
     def __post_init__(self) -> None:
         R = np.asarray(self.R, dtype=float)
@@ -149,6 +197,11 @@ class Camera:
             raise ValueError(f"`centre` must be 3 finite numbers, got shape {C.shape}.")
         if pp.shape != (2,) or not np.isfinite(pp).all():
             raise ValueError(f"`principal_point` must be 2 finite numbers, got shape {pp.shape}.")
+        for name in ("k1", "k2"):
+            value = getattr(self, name)
+            if not (isinstance(value, (int, float, np.floating)) and math.isfinite(value)):
+                raise ValueError(f"`{name}` must be a finite number, got {value!r}.")
+            object.__setattr__(self, name, float(value))
         object.__setattr__(self, "focal_px", float(self.focal_px))
         object.__setattr__(self, "R", R)
         object.__setattr__(self, "centre", C)
@@ -163,7 +216,7 @@ class Camera:
         cam = object.__new__(cls)
         for name, value in (("focal_px", float(focal_px)), ("R", R), ("centre", centre),
                             ("principal_point", principal_point), ("rms_px", None),
-                            ("covariance", None)):
+                            ("covariance", None), ("k1", 0.0), ("k2", 0.0)):
             object.__setattr__(cam, name, value)
         return cam
 
@@ -205,7 +258,8 @@ class Camera:
         try:
             R = rotation_from_angles(d["pan_deg"], d["tilt_deg"], d["roll_deg"]) if "R" not in d \
                 else np.asarray(d["R"], dtype=float)
-            return cls(float(d["focal_px"]), R, d["centre"], d["principal_point"])
+            return cls(float(d["focal_px"]), R, d["centre"], d["principal_point"],
+                       k1=float(d.get("k1", 0.0)), k2=float(d.get("k2", 0.0)))
         except KeyError as exc:
             raise ValueError(f"camera dict is missing the field {exc.args[0]!r}") from None
 
@@ -228,6 +282,26 @@ class Camera:
         import cv2
 
         return cv2.Rodrigues(self.R)[0].reshape(3)
+
+    @property
+    def dist_coeffs(self) -> np.ndarray:
+        """OpenCV's distortion coefficients ``[k1, k2, 0, 0]``."""
+        return np.array([self.k1, self.k2, 0.0, 0.0])
+
+    @property
+    def is_pinhole(self) -> bool:
+        """No lens distortion (``k1 = k2 = 0``)."""
+        return self.k1 == 0.0 and self.k2 == 0.0
+
+    def to_opencv(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """``(K, dist, rvec, tvec)`` such that ``cv2.projectPoints(X, rvec, tvec, K, dist)``
+        gives :meth:`project`'s pixels."""
+        return self.K, self.dist_coeffs, self.rvec, self.tvec
+
+    def with_lens(self, k1: float, k2: float = 0.0) -> Camera:
+        """The same camera through a lens of distortion ``k1``, ``k2``."""
+        return Camera(self.focal_px, self.R, self.centre, self.principal_point, self.rms_px,
+                      self.covariance, k1, k2)
 
     @property
     def P(self) -> np.ndarray:
@@ -270,17 +344,51 @@ class Camera:
         return (X - self.centre) @ self.R.T
 
     def project(self, X: Any) -> np.ndarray:
-        """(N, 3) court metres -> (N, 2) pixels. Points behind the camera give NaN."""
+        """(N, 3) court metres -> (N, 2) pixels, through the lens. Points behind the camera,
+        or beyond where the lens model folds back (:func:`fold_radius2`), give NaN."""
         Xc = self.to_camera(X)
         z = Xc[:, 2:3]
         with np.errstate(divide="ignore", invalid="ignore"):
-            uv = self.focal_px * Xc[:, :2] / z + self.principal_point
-        uv[z[:, 0] <= 0] = np.nan
+            ab = Xc[:, :2] / z
+        behind = z[:, 0] <= 0
+        if not self.is_pinhole:
+            behind |= np.einsum("ij,ij->i", ab, ab) > fold_radius2(self.k1, self.k2)
+            ab = ab * radial_factor(ab, self.k1, self.k2)[:, None]
+        uv = self.focal_px * ab + self.principal_point
+        uv[behind] = np.nan
         return uv
+
+    def project_undistorted(self, X: Any) -> np.ndarray:
+        """(N, 3) court metres -> (N, 2) undistorted pixels (the pinhole's; what
+        :attr:`homography` maps the ground to). Points behind the camera give NaN."""
+        return Camera.trusted(self.focal_px, self.R, self.centre,
+                              self.principal_point).project(X)
+
+    def distort(self, uv: Any) -> np.ndarray:
+        """(N, 2) undistorted pixels -> (N, 2) pixels through the lens."""
+        uv = np.asarray(uv, dtype=float).reshape(-1, 2)
+        if self.is_pinhole:
+            return uv.copy()
+        ab = (uv - self.principal_point) / self.focal_px
+        return self.focal_px * ab * radial_factor(ab, self.k1, self.k2)[:, None] + \
+            self.principal_point
+
+    def undistort(self, uv: Any) -> np.ndarray:
+        """(N, 2) pixels through the lens -> (N, 2) undistorted pixels (:func:`undistort_radius`;
+        NaN where the lens folds back, beyond the image of any ray)."""
+        uv = np.asarray(uv, dtype=float).reshape(-1, 2)
+        if self.is_pinhole:
+            return uv.copy()
+        d = (uv - self.principal_point) / self.focal_px
+        rd = np.hypot(d[:, 0], d[:, 1])
+        ru = undistort_radius(rd, self.k1, self.k2)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            scale = np.where(rd > 0, ru / rd, 1.0)
+        return self.focal_px * d * scale[:, None] + self.principal_point
 
     def backproject_to_ground(self, uv: Any) -> np.ndarray:
         """(N, 2) pixels -> (N, 2) court-plane points (Z = 0) seen there; NaN above the horizon."""
-        uv = np.asarray(uv, dtype=float).reshape(-1, 2)
+        uv = self.undistort(uv)
         rays = np.column_stack([(uv - self.principal_point) / self.focal_px, np.ones(len(uv))])
         d = rays @ self.R  # camera rays in court axes (R^T r)
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -298,7 +406,7 @@ class Camera:
         """The equivalent camera for a court turned half a turn about Z (X, Y -> -X, -Y)."""
         Rz180 = np.diag([-1.0, -1.0, 1.0])
         return Camera(self.focal_px, self.R @ Rz180, Rz180 @ self.centre, self.principal_point,
-                      self.rms_px, self.covariance)
+                      self.rms_px, self.covariance, self.k1, self.k2)
 
     def resized(self, scale: float) -> Camera:
         """The camera of the image resized by ``scale`` (:func:`resized_pixels`): the same pose;
@@ -309,11 +417,13 @@ class Camera:
             cov = J @ self.covariance @ J
         return Camera(scale * self.focal_px, self.R, self.centre,
                       resized_pixels(self.principal_point, scale),
-                      None if self.rms_px is None else scale * self.rms_px, cov)
+                      None if self.rms_px is None else scale * self.rms_px, cov,
+                      self.k1, self.k2)  # on normalised coordinates: the same lens
 
     def with_stats(self, rms_px: float | None, covariance: np.ndarray | None) -> Camera:
         """A copy carrying a residual RMS and a parameter covariance."""
-        return Camera(self.focal_px, self.R, self.centre, self.principal_point, rms_px, covariance)
+        return Camera(self.focal_px, self.R, self.centre, self.principal_point, rms_px,
+                      covariance, self.k1, self.k2)
 
     def to_dict(self) -> dict[str, Any]:
         """Plain JSON/YAML-ready dict (floats and lists only)."""
@@ -327,6 +437,8 @@ class Camera:
             "roll_deg": roll,
             "R": self.R.tolist(),
         }
+        if not self.is_pinhole:
+            d["k1"], d["k2"] = self.k1, self.k2
         if self.rms_px is not None:
             d["rms_px"] = float(self.rms_px)
         return d
@@ -334,5 +446,6 @@ class Camera:
     def __repr__(self) -> str:
         pan, tilt, roll = self.angles_deg
         c = ", ".join(f"{v:.3f}" for v in self.centre)
+        lens = "" if self.is_pinhole else f", k1={self.k1:.4g}, k2={self.k2:.4g}"
         return (f"Camera(focal_px={self.focal_px:.2f}, centre=({c}), pan={pan:.3f}, "
-                f"tilt={tilt:.3f}, roll={roll:.3f})")
+                f"tilt={tilt:.3f}, roll={roll:.3f}{lens})")

@@ -168,3 +168,62 @@ def test_angle_differences_wrap_across_the_half_turn() -> None:
                                                     [-179.0, 179.0, 350.0, 540.0]),
                                [-2.0, 2.0, 20.0, -180.0])
     assert float(angle_difference_deg(-90.0, 90.0)) == -180.0
+
+
+@st.composite
+def lensed_cameras(draw: st.DrawFn) -> Camera:
+    """A broadcast-like camera looking at the court through a radial lens (pincushion or
+    barrel, up to a 720p corner's few tens of pixels and more)."""
+    pan, tilt, roll = draw(st.floats(-180, 180)), draw(st.floats(55, 85)), draw(st.floats(-5, 5))
+    centre = [draw(st.floats(-20, 20)), draw(st.floats(-80, -20)), draw(st.floats(5, 40))]
+    f = draw(st.floats(600, 4000))
+    k1, k2 = draw(st.floats(-0.3, 0.4)), draw(st.floats(-0.1, 0.1))
+    return Camera.from_angles(pan, tilt, roll, centre, f, [641.5, 357.25]).with_lens(k1, k2)
+
+
+def _in_frame(camera: Camera, n: int = 200) -> np.ndarray:
+    """Ground points whose pinhole images fill a 1280 x 720 frame."""
+    uv = np.random.default_rng(0).uniform([0, 0], [1280, 720], (n, 2))
+    ground = camera.with_lens(0.0).backproject_to_ground(uv)
+    ground = ground[np.isfinite(ground).all(1)]
+    return np.column_stack([ground, np.zeros(len(ground))])
+
+
+@given(camera=lensed_cameras())
+@settings(max_examples=60, deadline=None)
+def test_a_lensed_camera_projects_as_opencv_and_undistorts_back(camera: Camera) -> None:
+    X = _in_frame(camera)
+    K, dist, rvec, tvec = camera.to_opencv()
+    np.testing.assert_array_equal(dist, [camera.k1, camera.k2, 0.0, 0.0])
+    uv = camera.project(X)
+    ok = np.isfinite(uv).all(1)  # inside where the lens folds back (a strong barrel)
+    opencv = cv2.projectPoints(X[ok], rvec, tvec, K, dist)[0].reshape(-1, 2)
+    np.testing.assert_allclose(uv[ok], opencv, atol=1e-6)
+    np.testing.assert_allclose(camera.undistort(uv[ok]), camera.project_undistorted(X[ok]),
+                               atol=1e-6)
+    np.testing.assert_allclose(camera.distort(camera.project_undistorted(X[ok])), uv[ok],
+                               atol=1e-9)
+    np.testing.assert_allclose(camera.backproject_to_ground(uv[ok]), X[ok, :2], atol=1e-6)
+    # the homography is the pinhole's: to undistorted pixels
+    w = np.column_stack([X[ok, :2], np.ones(ok.sum())]) @ camera.homography.T
+    np.testing.assert_allclose(w[:, :2] / w[:, 2:], camera.project_undistorted(X[ok]),
+                               atol=1e-6)
+
+
+def test_a_lens_survives_every_copy_and_is_checked() -> None:
+    cam = CAM.with_lens(0.12, -0.03)
+    for copy in (cam.half_turned(), cam.resized(0.5), cam.with_stats(1.0, None),
+                 Camera.from_dict(cam.to_dict())):
+        assert (copy.k1, copy.k2) == (0.12, -0.03)
+    assert Camera.from_dict(CAM.to_dict()).is_pinhole and "k1" not in CAM.to_dict()
+    # resizing an image keeps the lens on normalised coordinates: the same points, scaled
+    np.testing.assert_allclose(cam.resized(0.5).project(POINTS),
+                               resized_pixels(cam.project(POINTS), 0.5), atol=1e-9)
+    with pytest.raises(ValueError, match="k1"):
+        CAM.with_lens(float("nan"))
+    # beyond where a barrel lens folds back (1 + 3 k1 r^2 = 0), nothing is projected
+    barrel = CAM.with_lens(-0.4)
+    edge = np.sqrt(1 / (3 * 0.4))
+    rays = np.array([[0.99 * edge, 0.0, 1.0], [1.01 * edge, 0.0, 1.0]]) * 10
+    uv = barrel.project(rays @ CAM.R + CAM.centre)  # camera coordinates to court metres
+    assert np.isfinite(uv[0]).all() and np.isnan(uv[1]).all()

@@ -52,7 +52,8 @@ SINGULAR_RATIO = 1e-10
 
 def line_fit_covariance(camera: Camera, world_points: Any, image_points: Any, normals: Any,
                         line_index: Any, *, inlier_px: float = 3.0, fix_centre: bool = False,
-                        line_error_px: float = LINE_ERROR_PX) -> np.ndarray | None:
+                        line_error_px: float = LINE_ERROR_PX, lens: bool = False,
+                        ) -> np.ndarray | None:
     """Covariance (7 x 7, in the order of :data:`.PARAMETERS`) of a camera fitted to line samples
     (as by :func:`.refine_point_to_line`), with errors shared along each line: the residuals
     are modelled as a per-line offset (variance ``sa2``) plus independent noise (``se2``), so
@@ -60,10 +61,12 @@ def line_fit_covariance(camera: Camera, world_points: Any, image_points: Any, no
     the Jacobian rows of line ``l``. ``se2`` is the within-line variance of the residuals;
     ``sa2`` the between-line one where the lines outnumber the parameters by 3, never below
     ``line_error_px`` squared. Samples farther than ``inlier_px`` from their line are left
-    out; ``fix_centre``: C is known (zero rows and columns). None when the samples cannot fix
-    the camera."""
+    out; ``fix_centre``: C is known (zero rows and columns). The residuals are those through
+    the camera's lens; with ``lens`` its k1 is a parameter too (8 x 8, k1 last). None when the
+    samples cannot fix the camera."""
+    columns = [0, 1, 2, 3] + ([] if fix_centre else [4, 5, 6]) + ([7] if lens else [])
     model = _line_error_model(camera, world_points, image_points, normals, line_index,
-                              inlier_px, 4 if fix_centre else 7, line_error_px)
+                              inlier_px, columns, line_error_px)
     if model is None:
         return None
     se2, sa2, JtJ, S = model
@@ -72,8 +75,8 @@ def line_fit_covariance(camera: Camera, world_points: Any, image_points: Any, no
         return None
     B = np.linalg.inv(JtJ)
     block = se2 * B + sa2 * B @ (S.T @ S) @ B
-    cov = np.zeros((7, 7))
-    cov[:k, :k] = block
+    cov = np.zeros((8, 8) if lens else (7, 7))
+    cov[np.ix_(columns, columns)] = block
     return cov
 
 
@@ -87,7 +90,7 @@ def line_sample_variance(camera: Camera, world_points: Any, image_points: Any, n
     line sample's unit weight stands for, for weighing other measurements beside it; None
     without samples to model."""
     model = _line_error_model(camera, world_points, image_points, normals, line_index,
-                              inlier_px, 7, line_error_px)
+                              inlier_px, list(range(7)), line_error_px)
     if model is None:
         return None
     se2, sa2, JtJ, S = model
@@ -107,18 +110,22 @@ def _scaled_normal(JtJ: np.ndarray) -> tuple[np.ndarray, np.ndarray, int]:
 
 
 def _line_error_model(camera: Camera, world_points: Any, image_points: Any, normals: Any,
-                      line_index: Any, inlier_px: float, k: int, line_error_px: float,
+                      line_index: Any, inlier_px: float, columns: list[int],
+                      line_error_px: float,
                       ) -> tuple[float, float, np.ndarray, np.ndarray] | None:
-    """``(se2, sa2, J^T J, S)`` of :func:`line_fit_covariance` over the first ``k``
-    parameters; None with no more inlying samples than parameters."""
+    """``(se2, sa2, J^T J, S)`` of :func:`line_fit_covariance` over the parameters
+    ``columns`` (of f, the rotation, C, k1); None with no more inlying samples than
+    parameters."""
+    k = len(columns)
     X = np.asarray(world_points, float).reshape(-1, 3)
     x = np.asarray(image_points, float).reshape(-1, 2)
     n = np.asarray(normals, float).reshape(-1, 2)
     lines = np.asarray(line_index).reshape(-1)
     e, J, _ = line_residuals_and_jacobian(camera.focal_px, camera.R, camera.centre,
-                                          camera.principal_point, x, X, n)
+                                          camera.principal_point, x, X, n, True, camera.k1,
+                                          camera.k2, lens=7 in columns)
     keep = np.abs(e) <= inlier_px
-    e, J, lines = e[keep], J[keep, :k], lines[keep]
+    e, J, lines = e[keep], J[np.ix_(keep, columns)], lines[keep]
     if len(e) <= k:
         return None
     _, group = np.unique(lines, return_inverse=True)

@@ -56,27 +56,45 @@ def residuals_and_jacobian(f: float, R: np.ndarray, C: np.ndarray, pp: np.ndarra
 
 def line_residuals_and_jacobian(f: float, R: np.ndarray, C: np.ndarray, pp: np.ndarray,
                                 x: np.ndarray, X: np.ndarray, n: np.ndarray,
-                                jacobian: bool = True
+                                jacobian: bool = True, k1: float = 0.0, k2: float = 0.0,
+                                lens: bool = False,
                                 ) -> tuple[np.ndarray, np.ndarray | None, float]:
-    """Point-to-line residuals ``n . (pi(X) - x)`` (M,) and their Jacobian (M, 7): the rows of
-    :func:`residuals_and_jacobian` combined along each normal ``n`` (M, 2), without forming
-    them (the refinement against line pixels spends most of its time here)."""
+    """Point-to-line residuals ``n . (pi(X) - x)`` (M,) and their Jacobian (M, 7), or (M, 8)
+    with ``lens`` (the last column: d/dk1): the rows of :func:`residuals_and_jacobian`
+    combined along each normal ``n`` (M, 2), without forming them (the refinement against line
+    pixels spends most of its time here). ``pi`` projects through the radial lens ``k1``,
+    ``k2`` of CONVENTIONS.md (0, 0: the pinhole)."""
     Xc = (X - C) @ R.T
     z = Xc[:, 2]
     a = Xc[:, 0] / z
     b = Xc[:, 1] / z
     n0, n1 = n[:, 0], n[:, 1]
-    e = n0 * (f * a + pp[0] - x[:, 0]) + n1 * (f * b + pp[1] - x[:, 1])
+    pinhole = k1 == 0.0 and k2 == 0.0
+    if pinhole:
+        g = 1.0
+    else:
+        r2 = a * a + b * b
+        g = 1.0 + r2 * (k1 + k2 * r2)
+    e = n0 * (f * a * g + pp[0] - x[:, 0]) + n1 * (f * b * g + pp[1] - x[:, 1])
     if not jacobian:
         return e, None, float(z.min())
-    J = np.empty((len(X), 7))
-    J[:, 0] = n0 * a + n1 * b
-    J[:, 1] = n0 * (-f * a * b) + n1 * (-f * (1.0 + b * b))
-    J[:, 2] = n0 * (f * (1.0 + a * a)) + n1 * (f * a * b)
-    J[:, 3] = n0 * (-f * b) + n1 * (f * a)
+    if not pinhole:  # the lens' Jacobian on (a, b) folded into the normals: d(u, v)/d(a, b) =
+        # f [[g + 2 a^2 h, 2 a b h], [2 a b h, g + 2 b^2 h]], h = k1 + 2 k2 r^2
+        h2 = 2.0 * (k1 + 2.0 * k2 * r2)
+        m0 = n0 * (g + a * a * h2) + n1 * (a * b * h2)
+        m1 = n0 * (a * b * h2) + n1 * (g + b * b * h2)
+    else:
+        m0, m1 = n0, n1
+    J = np.empty((len(X), 8 if lens else 7))
+    J[:, 0] = (n0 * a + n1 * b) * g
+    J[:, 1] = m0 * (-f * a * b) + m1 * (-f * (1.0 + b * b))
+    J[:, 2] = m0 * (f * (1.0 + a * a)) + m1 * (f * a * b)
+    J[:, 3] = m0 * (-f * b) + m1 * (f * a)
     fz = (f / z)[:, None]
-    J[:, 4:7] = n0[:, None] * (-fz * (R[0] - a[:, None] * R[2])) + \
-        n1[:, None] * (-fz * (R[1] - b[:, None] * R[2]))
+    J[:, 4:7] = m0[:, None] * (-fz * (R[0] - a[:, None] * R[2])) + \
+        m1[:, None] * (-fz * (R[1] - b[:, None] * R[2]))
+    if lens:
+        J[:, 7] = f * (n0 * a + n1 * b) * (a * a + b * b)
     return e, J, float(z.min())
 
 
@@ -130,10 +148,30 @@ class Reprojection:
         return _moved(state, delta)
 
 
+#: a camera as the line fit moves it: :data:`CameraState` and the lens' k1
+LensState = tuple[float, np.ndarray, np.ndarray, float]
+
+
+@dataclass(frozen=True)
+class LensPrior:
+    """What the line fit assumes of k1 before the frame is seen: Gaussian, mean ``k1``,
+    standard deviation ``sd`` (normalised units), as a cost term ``0.5 ((k1 - mean) / sd)^2``
+    in the units of one line sample's squared pixel residual (``weight`` samples' worth: the
+    data need that much evidence to move it by ``sd``)."""
+
+    k1: float = 0.0
+    sd: float = 0.1
+    weight: float = 1.0
+
+    def cost(self, k1: float) -> float:
+        return 0.5 * self.weight * ((k1 - self.k1) / self.sd) ** 2
+
+
 @dataclass(frozen=True)
 class PointToLine:
     """A court model fitted to line pixels: the Huber cost of the distances ``n . (pi(X) - x)``
-    (each row scaled by ``prior``), iteratively reweighted; ``fix_centre`` keeps C."""
+    (each row scaled by ``prior``), iteratively reweighted; ``fix_centre`` keeps C; with
+    ``lens`` (a :class:`LensPrior`) k1 is adjusted too (k2 stays), else it stays."""
 
     x: np.ndarray
     X: np.ndarray
@@ -142,36 +180,57 @@ class PointToLine:
     prior: np.ndarray
     huber_px: np.ndarray
     fix_centre: bool
+    k2: float = 0.0
+    lens: LensPrior | None = None
 
-    def start(self, state: CameraState) -> tuple[float, np.ndarray, np.ndarray] | None:
-        e, J, depth = line_residuals_and_jacobian(*state, self.pp, self.x, self.X, self.n)
-        return (self._huber_cost(e), *self._weighted_normal(e, J)) if depth > 0 else None
+    def _residuals(self, state: LensState, jacobian: bool
+                   ) -> tuple[np.ndarray, np.ndarray | None, float]:
+        f, R, C, k1 = state
+        return line_residuals_and_jacobian(f, R, C, self.pp, self.x, self.X, self.n, jacobian,
+                                           k1, self.k2, self.lens is not None)
 
-    def cost(self, state: CameraState) -> float | None:
-        e, _, depth = line_residuals_and_jacobian(*state, self.pp, self.x, self.X, self.n,
-                                                  False)
-        return self._huber_cost(e) if depth > 0 else None
+    def start(self, state: LensState) -> tuple[float, np.ndarray, np.ndarray] | None:
+        e, J, depth = self._residuals(state, True)
+        if depth <= 0:
+            return None
+        return (self._cost(e, state), *self._weighted_normal(e, J, state))
 
-    def normal_equations(self, state: CameraState) -> tuple[np.ndarray, np.ndarray]:
-        e, J, _ = line_residuals_and_jacobian(*state, self.pp, self.x, self.X, self.n)
-        return self._weighted_normal(e, J)
+    def cost(self, state: LensState) -> float | None:
+        e, _, depth = self._residuals(state, False)
+        return self._cost(e, state) if depth > 0 else None
 
-    def _huber_cost(self, e: np.ndarray) -> float:
+    def normal_equations(self, state: LensState) -> tuple[np.ndarray, np.ndarray]:
+        e, J, _ = self._residuals(state, True)
+        return self._weighted_normal(e, J, state)
+
+    def _cost(self, e: np.ndarray, state: LensState) -> float:
         a, huber = np.abs(e), self.huber_px
-        return float(np.sum(self.prior * np.where(a <= huber, 0.5 * e * e,
+        cost = float(np.sum(self.prior * np.where(a <= huber, 0.5 * e * e,
                                                    huber * (a - 0.5 * huber))))
+        return cost + (self.lens.cost(state[3]) if self.lens is not None else 0.0)
 
-    def _weighted_normal(self, e: np.ndarray, J: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """The normal equations with the Huber weights at the residuals ``e``."""
+    def _weighted_normal(self, e: np.ndarray, J: np.ndarray, state: LensState
+                         ) -> tuple[np.ndarray, np.ndarray]:
+        """The normal equations with the Huber weights at the residuals ``e`` (and the lens
+        prior's term)."""
         if self.fix_centre:
-            J = J[:, :4]
+            J = J[:, [0, 1, 2, 3, *range(7, J.shape[1])]]
         a, huber = np.abs(e), self.huber_px
         weights = self.prior * np.where(a <= huber, 1.0, huber / np.maximum(a, 1e-12))
         Jw = J * weights[:, None]
-        return J.T @ Jw, Jw.T @ e
+        JtJ, g = J.T @ Jw, Jw.T @ e
+        if self.lens is not None:
+            w = self.lens.weight / self.lens.sd ** 2
+            JtJ[-1, -1] += w
+            g[-1] += w * (state[3] - self.lens.k1)
+        return JtJ, g
 
-    def step(self, state: CameraState, delta: np.ndarray) -> CameraState | None:
-        return _moved(state, delta, self.fix_centre)
+    def step(self, state: LensState, delta: np.ndarray) -> LensState | None:
+        f, R, C, k1 = state
+        moved = _moved((f, R, C), delta, self.fix_centre)
+        if moved is None:
+            return None
+        return (*moved, k1 + delta[-1] if self.lens is not None else k1)
 
 
 def _orthonormal(R: np.ndarray) -> np.ndarray:
@@ -236,13 +295,16 @@ def refine(camera: Camera, image_points: Any, world_points: Any, *, max_iteratio
 
 def refine_point_to_line(camera: Camera, world_points: Any, image_points: Any, normals: Any, *,
                          huber_px: Any = 1.5, max_iterations: int = 10,
-                         weights: Any = None, fix_centre: bool = False) -> Camera:
+                         weights: Any = None, fix_centre: bool = False,
+                         lens: LensPrior | None = None) -> Camera:
     """Adjust f, R, C so that each world point (M, 3) projects onto the image line through its
     image point (M, 2) with unit normal (M, 2): Levenberg-Marquardt on ``n . (pi(X) - x)`` with
     Huber weights (iteratively reweighted), for fitting a court model to line pixels. A point
     correspondence enters as two rows with the normals (1, 0) and (0, 1); ``weights`` (M,)
     scale each row's squared residual; ``huber_px`` is a scalar or one per row;
-    ``fix_centre`` keeps C and adjusts only f and R (a camera known to stand still)."""
+    ``fix_centre`` keeps C and adjusts only f and R (a camera known to stand still). ``pi``
+    projects through the camera's lens; with ``lens`` its k1 is adjusted too, under that
+    prior (k2 is kept)."""
     X = np.asarray(world_points, float).reshape(-1, 3)
     x = np.asarray(image_points, float).reshape(-1, 2)
     n = np.asarray(normals, float).reshape(-1, 2)
@@ -251,9 +313,11 @@ def refine_point_to_line(camera: Camera, world_points: Any, image_points: Any, n
     if len(X) < 7:
         raise ValueError(f"point-to-line refinement needs at least 7 points, got {len(X)}")
     pp = camera.principal_point
-    fit = levenberg_marquardt(PointToLine(x, X, n, pp, prior, huber, fix_centre),
-                              (camera.focal_px, camera.R.copy(), camera.centre.copy()),
+    fit = levenberg_marquardt(PointToLine(x, X, n, pp, prior, huber, fix_centre, camera.k2,
+                                          lens),
+                              (camera.focal_px, camera.R.copy(), camera.centre.copy(),
+                               camera.k1),
                               damping=Damping(1e-3, 1e12, 1e-9),
                               max_iterations=max_iterations, min_relative_drop=1e-8)
-    f, R, C = fit.state
-    return Camera(f, _orthonormal(R), C, pp)
+    f, R, C, k1 = fit.state
+    return Camera(f, _orthonormal(R), C, pp, k1=k1, k2=camera.k2)

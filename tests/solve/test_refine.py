@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from conftest import broadcast_scene, rotation_error_deg
 from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 from scipy.optimize import least_squares
 
 from fivepoint_sports import Camera, solve_five_point
@@ -17,6 +18,7 @@ from fivepoint_sports.solve.covariance import (
     line_sample_variance,
 )
 from fivepoint_sports.solve.refine import (
+    LensPrior,
     line_residuals_and_jacobian,
     refine,
     refine_point_to_line,
@@ -234,3 +236,43 @@ def test_the_line_fit_covariance_needs_lines_that_fix_the_camera(lines: list[int
     assert cov is not None and np.all(np.diag(cov) > 0)
     cov = line_fit_covariance(LINE_CAMERA, X[on], uv[on], n[on], idx[on], fix_centre=True)
     assert cov is not None and np.all(cov[4:, :] == 0) and np.all(np.diag(cov)[:4] > 0)
+
+
+@given(k1=st.floats(-0.2, 0.35), f=st.floats(800, 2500), seed=st.integers(0, 10**6))
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+def test_the_line_fit_recovers_the_lens_exactly_from_exact_line_pixels(k1: float, f: float,
+                                                                        seed: int) -> None:
+    truth = Camera.look_at([0.0, -70.0, 25.0], [0.0, 0.0, 0.0], f, [640.0, 360.0]
+                           ).with_lens(k1)
+    X, x, n, _ = _line_samples(truth)
+    rng = np.random.default_rng(seed)
+    start = Camera(f * rng.uniform(0.97, 1.03), rodrigues(rng.normal(0, 0.003, 3)) @ truth.R,
+                   truth.centre + rng.normal(0, 0.3, 3), truth.principal_point)
+    # the samples move along their lines as the camera moves: refit with matches redone
+    cam = start
+    for _ in range(4):
+        cam = refine_point_to_line(cam, X, x, n, max_iterations=50, lens=LensPrior(sd=1.0))
+    assert cam.k1 == pytest.approx(k1, abs=2e-4)
+    assert cam.focal_px == pytest.approx(f, rel=1e-4)
+    # a pinhole fit to the same pixels absorbs the lens into the focal length
+    pinhole = refine_point_to_line(start, X, x, n, max_iterations=50)
+    assert abs(pinhole.focal_px / f - 1) > 10 * abs(cam.focal_px / f - 1) or abs(k1) < 0.02
+
+
+def test_lines_that_cannot_tell_leave_the_lens_at_its_prior() -> None:
+    truth = Camera.look_at([0.0, -70.0, 25.0], [0.0, 0.0, 0.0], 900.0, [640.0, 360.0])
+    X, x, n, _ = _line_samples(truth)
+    near = np.linalg.norm(x - truth.principal_point, axis=1) < 60  # a patch at the centre
+    cam = refine_point_to_line(truth, X[near], x[near], n[near], max_iterations=50,
+                               lens=LensPrior(0.05, 0.1))
+    assert cam.k1 == pytest.approx(0.05, abs=0.01)
+    # and with noise on lines that reach the corners, the lens is found within its bar
+    rng = np.random.default_rng(4)
+    lensed = truth.with_lens(0.15)
+    X, x, n, line = _line_samples(lensed)
+    seen = x + n * rng.normal(0, 0.5, (len(x), 1))
+    cam = refine_point_to_line(lensed.with_lens(0.0), X, seen, n, max_iterations=50,
+                               lens=LensPrior())
+    cov = line_fit_covariance(cam, X, seen, n, line, lens=True)
+    assert cov is not None and cov.shape == (8, 8)
+    assert abs(cam.k1 - 0.15) < 4 * np.sqrt(cov[7, 7]) + 1e-3
