@@ -32,6 +32,9 @@ def render(
         help="Paint an indoor floor's hard cases: two tones of wood, a saturated band, a logo "
              "across the centre line, another sport's lines, the lights mirrored in the "
              "floor.")] = False,
+    lens: Annotated[float, typer.Option(
+        help="A zoom lens' pincushion, px^-2 at a 1280 px frame (real broadcasts read about "
+             "7e-8; the truth CSV's k1, k2 give each frame's); 0: a pinhole.")] = 0.0,
 ) -> None:
     """Render a broadcast-like clip with the ground truth of every frame."""
     from ..synth.clip import render_clip
@@ -39,12 +42,12 @@ def render(
     try:
         with console.status(f"rendering {frames} frames of {sport}..."):
             result = render_clip(sport, out, frames=frames, seed=seed, size=_size(size),
-                                 surface=surface, hard=hard_floor)
+                                 surface=surface, hard=hard_floor, lens=lens)
     except (CourtFileError, ValueError, OSError) as exc:
         message = str(exc)  # in the options' names, not render_clip's arguments'
         for argument, option in (("out_path", "--out"), ("frames", "--frames"),
                                  ("size", "--size"), ("seed", "--seed"),
-                                 ("surface", "--surface")):
+                                 ("surface", "--surface"), ("lens", "--lens")):
             message = message.replace(f"`{argument}`", option)
         raise fail(message) from None
     shots = f"{result.shots} shot" + ("s" if result.shots != 1 else "")

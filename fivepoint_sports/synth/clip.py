@@ -16,7 +16,7 @@ import json
 import sys
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -119,7 +119,8 @@ def _write_frames(out: Path, csv_path: Path, renderer: Renderer, path: CameraPat
         raise OSError(f"cannot open a video writer for {out} (codec mp4v)")
     frames_json = []
     try:
-        with CameraCsvWriter(csv_path, extra_columns=("shot", "camera_name")) as table:
+        with CameraCsvWriter(csv_path, extra_columns=("shot", "camera_name", "k1", "k2")
+                             ) as table:
             for i, cam in enumerate(path.cameras):
                 img, truth = renderer.render(cam, crowd[i] if crowd else None, i / fps,
                                              _blur_vector(path, i), i, path.rig[i])
@@ -135,11 +136,32 @@ def _write_frames(out: Path, csv_path: Path, renderer: Renderer, path: CameraPat
     return frames_json
 
 
+#: the frame width (px) at which a lens' pixel distortion is given (as lens_distortion.py
+#: reads it off real frames)
+LENS_REFERENCE_WIDTH = 1280
+
+
+def with_zoom_lens(path: CameraPath, pincushion: float) -> CameraPath:
+    """``path`` seen through a broadcast zoom lens: a pincushion of ``pincushion`` px^-2 (at a
+    frame :data:`LENS_REFERENCE_WIDTH` px wide; a point ``r`` px from the centre moves out by
+    ``pincushion r^3``) at the path's widest zoom, falling as the lens zooms in (a zoom lens
+    bends less at its long end): ``k1 = pincushion' f f_min`` on normalised coordinates,
+    ``pincushion'`` scaled to the frame's width, ``f_min`` the path's shortest focal length."""
+    if not (np.isfinite(pincushion) and pincushion >= 0):
+        raise ValueError(f"`lens` must be a pincushion >= 0 (px^-2), got {pincushion!r}")
+    if pincushion == 0:
+        return path
+    scaled = pincushion * (LENS_REFERENCE_WIDTH / path.size[0]) ** 2
+    f_min = min(c.focal_px for c in path.cameras)
+    cameras = [c.with_lens(scaled * c.focal_px * f_min) for c in path.cameras]
+    return replace(path, cameras=cameras)
+
+
 def render_clip(sport_or_court: str | Court, out_path: str | Path, frames: int = 100,
                 seed: int = 0, size: tuple[int, int] = (1280, 720), fps: float = 25.0, *,
                 surface: str | None = None, people: bool = True, cuts: bool = True,
-                hard: bool = False, progress: Callable[[int, int], None] | None = None
-                ) -> ClipResult:
+                hard: bool = False, lens: float = 0.0,
+                progress: Callable[[int, int], None] | None = None) -> ClipResult:
     """Render a broadcast-like clip and its ground truth.
 
     Writes ``out_path`` (mp4, codec mp4v), ``<stem>_truth.csv`` (the camera per frame, the
@@ -167,6 +189,10 @@ def render_clip(sport_or_court: str | Court, out_path: str | Path, frames: int =
         Draw players and officials; cut to other cameras now and then.
     hard : bool
         Paint an indoor floor's hard cases (see :class:`.Renderer`).
+    lens : float
+        A zoom lens' pincushion (px^-2 at a 1280 px frame, :func:`with_zoom_lens`; real
+        broadcasts read about 7e-8); 0: a pinhole. The truth CSV's ``k1``, ``k2`` give each
+        frame's.
     progress : callable, optional
         Called as ``progress(done, total)`` after each frame.
 
@@ -182,7 +208,8 @@ def render_clip(sport_or_court: str | Court, out_path: str | Path, frames: int =
     csv_path = out.with_name(out.stem + "_truth.csv")
     json_path = out.with_name(out.stem + "_truth.json")
 
-    path = broadcast_camera_path(court, int(frames), fps, size, int(seed), cuts)
+    path = with_zoom_lens(broadcast_camera_path(court, int(frames), fps, size, int(seed), cuts),
+                          float(lens))
     crowd = simulate_people(court, path.play, fps, int(seed)) if people else None
     renderer = get_renderer(court, size, int(seed), surface, hard)
     setup = time.perf_counter() - t_start

@@ -139,6 +139,41 @@ class FrameTruth:
         return out
 
 
+#: the spacing (px) of the grid on which :func:`through_lens` computes where each pixel looks
+LENS_GRID_PX = 8
+
+
+def through_lens(pinhole_frame: np.ndarray, camera: Camera) -> np.ndarray:
+    """The pinhole camera's image of the scene as ``camera``'s lens bends it: each pixel takes
+    the pinhole image at its undistorted position (computed every :data:`LENS_GRID_PX` px and
+    interpolated: the field is smooth to well under 0.01 px)."""
+    h, w = pinhole_frame.shape[:2]
+    us = np.append(np.arange(0, w, LENS_GRID_PX, dtype=float), w - 1)
+    vs = np.append(np.arange(0, h, LENS_GRID_PX, dtype=float), h - 1)
+    grid = np.stack(np.meshgrid(us, vs), axis=-1).reshape(-1, 2)
+    source = camera.undistort(grid).reshape(len(vs), len(us), 2).astype(np.float32)
+    full_u = np.interp(np.arange(w), us, np.arange(len(us))).astype(np.float32)
+    full_v = np.interp(np.arange(h), vs, np.arange(len(vs))).astype(np.float32)
+    gu, gv = np.meshgrid(full_u, full_v)
+    map_u = cv2.remap(source[..., 0], gu, gv, cv2.INTER_LINEAR)
+    map_v = cv2.remap(source[..., 1], gu, gv, cv2.INTER_LINEAR)
+    return cv2.remap(pinhole_frame, map_u, map_v, cv2.INTER_LINEAR,
+                     borderMode=cv2.BORDER_REPLICATE)
+
+
+def _through_lens_truth(pinhole: FrameTruth, camera: Camera, graphics: FrameTruth
+                        ) -> FrameTruth:
+    """The truth of a frame drawn through ``camera``'s lens: each point where the lens puts
+    it (``graphics``: their pixels, in the image, and the broadcast graphics over them),
+    hidden where the scene hid it from the pinhole."""
+    scene_hidden = set(pinhole.occluded_by)
+    occluded = {n: o for n, o in pinhole.occluded_by.items()}
+    occluded.update(graphics.occluded_by)
+    hidden = np.isin(np.array(pinhole.names), list(scene_hidden | set(occluded)))
+    return FrameTruth(camera, pinhole.size, pinhole.names, graphics.uv,
+                      graphics.in_image & ~hidden, graphics.in_image, occluded)
+
+
 def _visibility(court: Court, cam: Camera, size: tuple[int, int], prims: list[_Prim],
                 owners: dict[str, str]) -> FrameTruth:
     """Project every named point and decide its visibility against the drawn polygons."""
@@ -505,7 +540,10 @@ class Renderer:
         scoreboard and the channel logo.
         """
         w, h = self.size
-        cam = camera
+        if camera.k1 < 0 or camera.k2 < 0:
+            raise ValueError("the renderer draws pincushion lenses only (k1, k2 >= 0): a "
+                             "barrel lens would see past the pinhole frame it warps")
+        cam = camera.with_lens(0.0, 0.0)  # the scene is drawn by the pinhole, then bent
         frame = self.background.copy()
         self._draw_ground(frame, cam)
         if self.hard:
@@ -516,11 +554,16 @@ class Renderer:
         prims.sort(key=lambda p: (p.layer, -p.depth))
         for p in prims:
             p.draw(frame)
+        if not camera.is_pinhole:
+            frame = through_lens(frame, camera)
         if effects:
             frame = self._effects(frame, blur_px, frame_index, look)
-        if overlay:
-            prims += self.overlay.draw(frame, time_s)
-        truth = _visibility(self.court, cam, self.size, prims, self.owners)
+        shown = self.overlay.draw(frame, time_s) if overlay else []
+        truth = _visibility(self.court, cam, self.size, prims + shown if camera.is_pinhole
+                            else prims, self.owners)  # the scene's occluders: the pinhole's
+        if not camera.is_pinhole:  # the points where the lens puts them; the graphics on top
+            truth = _through_lens_truth(truth, camera, _visibility(
+                self.court, camera, self.size, shown, self.owners))
         return frame, truth
 
     def _draw_ground(self, frame: np.ndarray, cam: Camera) -> None:

@@ -455,3 +455,43 @@ def test_renderers_of_other_paints_are_not_shared():
     assert white is not dark and white is not hard and dark is not hard
     assert hard.hard and not white.hard
     assert get_renderer(court, (320, 180), seed=1, hard=True) is hard
+
+
+def test_a_lens_bends_the_picture_where_its_truth_says(tennis, tennis_main):
+    """Through a pincushion lens each keypoint is drawn where the lensed camera projects it
+    (the truth), not where the pinhole would put it (up to tens of pixels at the corners)."""
+    lensed = tennis_main.with_lens(0.25)
+    img, truth = render_frame(tennis, lensed, people=None, overlay=False, seed=2)
+    g = gray(img)
+    ground = set(tennis.ground_keypoints)
+    names = [n for n, v in zip(truth.names, truth.visible) if v and n in ground]
+    X = tennis.keypoint_array(names)
+    uv = np.array([truth.points[n][:2] for n in names])
+    np.testing.assert_allclose(uv, lensed.project(X), atol=1e-9)
+    moved = np.linalg.norm(uv - tennis_main.project(X), axis=1)
+    assert moved.max() > 5.0  # the lens moves the far corners' points
+    ring = np.array([[math.cos(a), math.sin(a)] for a in np.linspace(0, 2 * math.pi, 24)])
+    around = np.array([np.median(bilinear(g, np.clip(p + 11.0 * ring, 1, [W - 2, H - 2])))
+                       for p in uv])
+    assert (bilinear(g, uv) - around > 35).all()  # the paint is at the lensed points
+    far = moved > 5.0
+    pinhole_uv = tennis_main.project(X[far])
+    assert (bilinear(g, pinhole_uv) < bilinear(g, uv[far]) - 20).all()
+
+
+def test_a_clip_through_a_zoom_lens_says_its_lens_per_frame(tmp_path):
+    r = render_clip("tennis", tmp_path / "t.mp4", frames=4, seed=3, size=(640, 360),
+                    lens=7.4e-8)
+    rows = read_camera_csv(r.truth_csv)
+    cams = [camera_from_row(row) for row in rows]
+    f_min = min(c.focal_px for c in cams)
+    for cam in cams:  # 7.4e-8 px^-2 at 1280 px is 2.96e-7 at 640 px; k1 = that f f_min
+        assert cam.k1 == pytest.approx(7.4e-8 * 4 * cam.focal_px * f_min, rel=1e-9)
+        assert cam.k2 == 0.0
+    doc = json.loads(r.truth_json.read_text())
+    court = load_court("tennis")
+    names = list(court.keypoints)
+    got = np.array([doc["frames"][0]["points"][n][:2] for n in names], dtype=float)
+    np.testing.assert_allclose(cams[0].project(court.keypoint_array(names)), got, atol=2e-3)
+    with pytest.raises(ValueError, match="lens"):
+        render_clip("tennis", tmp_path / "u.mp4", frames=2, lens=-1e-8)
