@@ -31,13 +31,14 @@ if TYPE_CHECKING:  # it runs the chunks given here
 def chunk_results(chunk: Chunk, court: Court, *, model: ModelLines | None = None,
                   principal_point: np.ndarray | None = None, track: bool = True,
                   fix_position: bool = True, keep_debug: bool = False,
-                  max_pixels: int = MAX_PIXELS,
+                  max_pixels: int = MAX_PIXELS, lens: bool = True,
                   ) -> Iterator[tuple[Frame, FrameResult | None]]:
     """The frames of a chunk not in ``chunk.skip``, each with its calibration (None for an input
     that could not be read, or is larger than ``max_pixels``: ``frame.error`` says why).
-    Tracking (``track``) starts cold at the chunk's first frame."""
+    Tracking (``track``) starts cold at the chunk's first frame; ``lens`` False: pinhole
+    cameras (no k1 fitted)."""
     model = model or model_lines(court)
-    tracker = Tracker(court, principal_point, fix_position, model) if track else None
+    tracker = Tracker(court, principal_point, fix_position, model, lens) if track else None
     for source, file in zip(chunk.sources, chunk.files):
         frames = read_frames(file, chunk.start if chunk.video else 0, max_pixels)
         try:
@@ -54,7 +55,7 @@ def chunk_results(chunk: Chunk, court: Court, *, model: ModelLines | None = None
                     result = tracker.step(frame.image)
                 elif wanted:
                     result = calibrate_image(frame.image, court, principal_point, model=model,
-                                             keep_debug=keep_debug)
+                                             lens=lens, keep_debug=keep_debug)
                 if wanted:
                     yield frame, result
         finally:
@@ -92,13 +93,15 @@ class RunOptions:
     """How a run calibrates: ``principal_point`` (px, default each frame's centre), ``track``
     within each clip or folder of frames, ``fix_position`` once a shot's frames agree on it,
     ``debug_sheets``: every frame calibrated cold (no tracking), its debug sheet in its
-    record, and ``max_pixels``: a larger frame is not decoded (``too_large``)."""
+    record, ``max_pixels``: a larger frame is not decoded (``too_large``), and ``lens``: the
+    lens' k1 fitted (else pinhole cameras)."""
 
     principal_point: np.ndarray | None = None
     track: bool = True
     fix_position: bool = True
     debug_sheets: bool = False
     max_pixels: int = MAX_PIXELS
+    lens: bool = True
 
 
 def chunk_records(chunk: Chunk, court: Court, options: RunOptions = RunOptions(), *,
@@ -111,7 +114,7 @@ def chunk_records(chunk: Chunk, court: Court, options: RunOptions = RunOptions()
                                        track=options.track and not options.debug_sheets,
                                        fix_position=options.fix_position,
                                        keep_debug=options.debug_sheets,
-                                       max_pixels=options.max_pixels):
+                                       max_pixels=options.max_pixels, lens=options.lens):
         record = FrameRecord.of(frame, result)
         if options.debug_sheets and result is not None:
             record.debug_sheet = debug_sheet_jpeg(frame.image, result, court)

@@ -54,6 +54,8 @@ Overwrite = Annotated[bool, typer.Option(
          "anything: its rows are kept).")]
 Track = Annotated[bool, typer.Option(help="Track from frame to frame within a clip (cold "
                                           "detection after cuts).")]
+Lens = Annotated[bool, typer.Option(help="Fit the lens' radial distortion (k1) to the court's "
+                                         "lines; --no-lens: pinhole cameras.")]
 FixedPosition = Annotated[bool, typer.Option(help="Within a shot, fix the camera's position "
                                                   "once its frames agree on it.")]
 MaxPixels = Annotated[int, typer.Option(
@@ -87,6 +89,7 @@ def calibrate(
     overwrite: Overwrite = False,
     track: Track = True,
     fixed_position: FixedPosition = True,
+    lens: Lens = True,
     max_pixels: MaxPixels = MAX_PIXELS,
     debug_dir: DebugDir = None,
     principal_point: PrincipalPoint = None,
@@ -124,7 +127,7 @@ def calibrate(
                          starts if track and debug_dir is None else None)
     runner = _runner(workers, scheduler, len(chunks)) if parallel else None
     options = RunOptions(pp, track, fixed_position, debug_sheets=debug_dir is not None,
-                         max_pixels=max_pixels)
+                         max_pixels=max_pixels, lens=lens)
     progress = _Progress(chunks, quiet)
     try:
         with ExitStack() as stack:

@@ -16,6 +16,7 @@ result says how it went (``status``) and which method gave the camera (``method`
 from __future__ import annotations
 
 import time
+from dataclasses import dataclass
 from typing import Any
 
 import cv2
@@ -36,7 +37,7 @@ from ..register.search import Registration, canonical_camera, register_court
 from ..solve.covariance import line_sample_variance
 from ..solve.from_points import calibrate_points
 from ..solve.refine import refine_point_to_line
-from .line_fit import confirmed_keypoints, line_fit_std, residual_rms
+from .line_fit import confirmed_keypoints, fit_lens, line_fit_std, residual_rms
 from .result import FrameResult
 from .working_size import at_working_size, to_frame_pixels
 
@@ -108,7 +109,7 @@ def _check_image(image: Any) -> np.ndarray:
 
 def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None, *,
                     model: ModelLines | None = None, find_reference: bool = True,
-                    keep_debug: bool = False) -> FrameResult:
+                    lens: bool = True, keep_debug: bool = False) -> FrameResult:
     """Calibrate one frame against ``court``.
 
     Parameters
@@ -121,6 +122,9 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
         ``model_lines(court)``, to reuse across frames.
     find_reference : bool
         Look for the court's off-plane reference points (default).
+    lens : bool
+        Fit the lens' radial distortion k1 to the line pixels (:func:`.fit_lens`; default);
+        False: a pinhole.
     keep_debug : bool
         Keep the intermediate evidence in ``result.debug`` (for drawing).
 
@@ -133,7 +137,7 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
     scale = 1.0  # (where the frame cannot even be resized, there is nothing to map back)
     try:
         image, pp, scale = at_working_size(image, principal_point)
-        result = _calibrate(image, court, pp, model, find_reference, keep_debug)
+        result = _calibrate(image, court, pp, model, _Fit(find_reference, lens), keep_debug)
     except (cv2.error, np.linalg.LinAlgError, FloatingPointError) as exc:
         # a numerical dead end in some corner of the search is a failed frame, not a crash
         result = FrameResult("error", debug={"error": f"{type(exc).__name__}: {exc}"})
@@ -143,15 +147,23 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
     return result
 
 
+@dataclass(frozen=True)
+class _Fit:
+    """What a cold fit looks for besides the court's lines."""
+
+    find_reference: bool = True
+    lens: bool = True
+
+
 def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLines | None,
-               find_reference: bool, keep_debug: bool) -> FrameResult:
+               options: _Fit, keep_debug: bool) -> FrameResult:
     """The frame's lines looked for with the polarity the court says first (bright lines on a
     darker floor for the bundled courts), then, when they give no court, lines of either
     polarity (:func:`.line_polarities`) on the most common surface colour only."""
     model = model or model_lines(court)
     failed = []
     for k, polarity in enumerate(line_polarities(court)):
-        fit = _calibrate_polarity(image, court, pp, model, find_reference, keep_debug, polarity,
+        fit = _calibrate_polarity(image, court, pp, model, options, keep_debug, polarity,
                                   SURFACE_CANDIDATES if k == 0 else 1)
         if fit.ok:
             return fit
@@ -160,14 +172,14 @@ def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLine
 
 
 def _calibrate_polarity(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLines,
-                        find_reference: bool, keep_debug: bool, polarity: int,
+                        options: _Fit, keep_debug: bool, polarity: int,
                         surfaces: int = SURFACE_CANDIDATES) -> FrameResult:
     """:func:`_calibrate` with lines of one ``polarity``: the first ``surfaces`` surface
     colours in turn, then the other looks."""
     ridge = frame_ridge(image, polarity)  # the same for every surface
     first_evidence = line_evidence(image, court, ridge=ridge, polarity=polarity)
     first_lines = detect_lines(first_evidence)
-    result = _calibrate_surface(image, first_evidence, court, pp, model, find_reference,
+    result = _calibrate_surface(image, first_evidence, court, pp, model, options,
                                 keep_debug, lines=first_lines)
     if not result.ok:
         # the most common smooth colour need not be the court's (a hall floor in front of a side
@@ -178,7 +190,7 @@ def _calibrate_polarity(image: np.ndarray, court: Court, pp: np.ndarray, model: 
                                      polarity=polarity)
             if not evidence.field.any():
                 break  # no further surface colour
-            fit = _calibrate_surface(image, evidence, court, pp, model, find_reference,
+            fit = _calibrate_surface(image, evidence, court, pp, model, options,
                                      keep_debug)
             if fit.ok:
                 fits.append(fit)
@@ -190,7 +202,7 @@ def _calibrate_polarity(image: np.ndarray, court: Court, pp: np.ndarray, model: 
     looks = min(MAX_LOOKS, len(LOOKS)) if result.status == "no_fit" and \
         share >= MIN_LINE_SHARE else 1
     for look in range(1, looks):
-        fit = _calibrate_surface(image, first_evidence, court, pp, model, find_reference,
+        fit = _calibrate_surface(image, first_evidence, court, pp, model, options,
                                  keep_debug, look)
         if fit.ok:
             result = fit
@@ -199,7 +211,7 @@ def _calibrate_polarity(image: np.ndarray, court: Court, pp: np.ndarray, model: 
 
 
 def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, pp: np.ndarray,
-                       model: ModelLines, find_reference: bool, keep_debug: bool, look: int = 0,
+                       model: ModelLines, options: _Fit, keep_debug: bool, look: int = 0,
                        lines: list[ImageLine] | None = None) -> FrameResult:
     """:func:`calibrate_image` on the line evidence of one playing-surface colour, with the
     lines :func:`.detect_lines` finds with ``look`` (``lines``, when already found)."""
@@ -236,13 +248,13 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
             reg, fraction = _registered(evidence, families, court, pp, model, ellipses, gray)
     if reg is None:
         return done(FrameResult("no_fit", matched_fraction=fraction))
-    camera = reg.camera
     floor = ridge_floor(evidence)
-    matches = match_samples(camera, evidence, model, 3.0, floor)
+    camera, matches = fit_lens(reg.camera, evidence, model, floor) if options.lens else (
+        reg.camera, match_samples(reg.camera, evidence, model, 3.0, floor))
     keypoints = confirmed_keypoints(camera, matches, court, (w, h))
     refs: dict[str, tuple[float, float]] = {}
     method = "homography"
-    if find_reference:
+    if options.find_reference:
         refs = measure_reference_points(image, evidence, camera, court, gray)
     if refs:
         try:
@@ -260,7 +272,7 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
     line_px = np.concatenate([ln.pixels for ln in lines] or [np.zeros((0, 2))])
     explained = explained_share(camera, court, np.round(line_px), evidence.shape)
     return done(FrameResult("ok", camera, method, keypoints, refs, residual_rms(camera, matches),
-                            fraction, std=line_fit_std(camera, matches),
+                            fraction, std=line_fit_std(camera, matches, lens=options.lens),
                             line_polarity=evidence.polarity, explained_fraction=explained))
 
 
@@ -318,13 +330,15 @@ def _agrees(joint: Camera, lines_only: Camera, lines_matches: LineMatches,
 def _five_point_joint(camera: Camera, keypoints: dict[str, tuple[float, float]],
                       refs: dict[str, tuple[float, float]], matches: LineMatches, court: Court,
                       pp: np.ndarray) -> Camera:
-    """Chen's five-point solve over the confirmed keypoints and the measured off-plane points,
-    then one refinement over the line samples and those points together."""
+    """Chen's five-point solve over the confirmed keypoints and the measured off-plane points
+    (undistorted by the lines' lens: the solve is a pinhole's), then one refinement over the
+    line samples and those points together, through that lens."""
     names = list(keypoints) + list(refs)
     image_pts = {**keypoints, **refs}
-    result = calibrate_points({n: image_pts[n] for n in names}, court.keypoints, pp,
+    undistorted = camera.undistort(np.array([image_pts[n] for n in names], float))
+    result = calibrate_points(dict(zip(names, map(tuple, undistorted))), court.keypoints, pp,
                               methods=("five_point",))
-    cam = canonical_camera(result.camera, court)
+    cam = canonical_camera(result.camera, court).with_lens(camera.k1, camera.k2)
     ref_world = court.keypoint_array(list(refs))
     ref_image = np.array([refs[n] for n in refs])
     X = np.vstack([matches.world, ref_world, ref_world])

@@ -1,5 +1,5 @@
 """What a camera's line matches say about it: the RMS of the fit, the keypoints the image
-confirms, the error bars of the camera.
+confirms, the error bars of the camera, and its lens (:func:`fit_lens`).
 """
 
 from __future__ import annotations
@@ -10,8 +10,20 @@ import numpy as np
 
 from ..camera import Camera
 from ..courts.model import Court
-from ..register.matching import LineMatches
+from ..detect.ridge import LineEvidence
+from ..errors import DegenerateConfigurationError
+from ..register.matching import LineMatches, match_samples
+from ..register.model import ModelLines
 from ..solve.covariance import angle_std_deg, line_fit_covariance
+from ..solve.refine import LensPrior, refine_point_to_line
+
+#: what a cold fit assumes of the lens before the frame is seen: a pinhole, give or take this
+#: much (px) at the frame's corner (a broadcast lens' pincushion bends a 1280 x 720 frame's
+#: corner by about 30 px), worth one line sample: where the lines reach out from the centre
+#: they decide
+COLD_LENS_CORNER_PX = 30.0
+#: search distances (px) of the rounds of :func:`fit_lens`
+LENS_SCHEDULE = (3.0, 2.0)
 
 #: a keypoint is confirmed by matched samples of two of its lines within this radius (px)
 CONFIRM_RADIUS_PX = 20.0
@@ -48,17 +60,59 @@ def confirmed_keypoints(camera: Camera, matches: LineMatches, court: Court,
 REAL_ERROR_FACTOR = 4.0
 
 
-def line_fit_std(camera: Camera, matches: LineMatches) -> dict[str, float]:
+def line_fit_std(camera: Camera, matches: LineMatches, lens: bool = False
+                 ) -> dict[str, float]:
     """Standard deviations of a camera from its line matches (focal px, centre m,
-    pan/tilt/roll deg): those of a fit to them, errors shared along a line included
+    pan/tilt/roll deg; with ``lens``, k1 fitted too and its own, ``k1``): those of a fit to
+    them, errors shared along a line included
     (:func:`~fivepoint_sports.solve.covariance.line_fit_covariance`), times
     :data:`REAL_ERROR_FACTOR`; empty when the matches cannot fix the camera. A five-point
     camera's off-plane point is not among them: its bars are those of its lines alone."""
     cov = line_fit_covariance(camera, matches.world, matches.image, matches.normals,
-                              matches.line_index)
+                              matches.line_index, lens=lens)
     if cov is None:
         return {}
-    return angle_std_deg(camera.with_stats(None, REAL_ERROR_FACTOR ** 2 * cov))
+    cov = REAL_ERROR_FACTOR ** 2 * cov
+    std = angle_std_deg(camera.with_stats(None, cov))
+    if lens:
+        std["k1"] = float(np.sqrt(max(cov[7, 7], 0.0)))
+    return std
+
+
+def lens_prior(camera: Camera, shape: tuple[int, ...], k1: float, corner_px: float
+               ) -> LensPrior:
+    """A prior on k1 about ``k1`` whose standard deviation moves the image's farthest corner
+    by ``corner_px`` (``k1`` on normalised coordinates moves a point ``r`` px out by
+    ``k1 r^3 / f^2``: the same pixels are a larger k1 at a longer focal length), worth one
+    line sample."""
+    h, w = shape[:2]
+    cx, cy = camera.principal_point
+    corner = math.hypot(max(cx, w - cx), max(cy, h - cy))
+    return LensPrior(k1, corner_px * camera.focal_px ** 2 / corner ** 3, 1.0)
+
+
+def fit_lens(camera: Camera, evidence: LineEvidence, model: ModelLines, floor: float,
+             ) -> tuple[Camera, LineMatches]:
+    """The camera with its lens' k1 fitted to the line pixels beside f, R and C (rounds of
+    match and refine, :data:`LENS_SCHEDULE`, under a pinhole's prior,
+    :data:`COLD_LENS_CORNER_PX`), and its matches at 3 px. The camera as it was where the lens
+    fit matches fewer samples or fits them worse (a frame whose lines cannot tell the lens
+    from the rest)."""
+    before = match_samples(camera, evidence, model, 3.0, floor)
+    prior = lens_prior(camera, evidence.shape, 0.0, COLD_LENS_CORNER_PX)
+    lensed = camera
+    try:
+        for search in LENS_SCHEDULE:
+            matches = match_samples(lensed, evidence, model, search, floor)
+            lensed = refine_point_to_line(lensed, matches.world, matches.image, matches.normals,
+                                          huber_px=1.5, max_iterations=10, lens=prior)
+    except (DegenerateConfigurationError, ValueError, np.linalg.LinAlgError):
+        return camera, before
+    after = match_samples(lensed, evidence, model, 3.0, floor)
+    if len(after.world) < len(before.world) or \
+            residual_rms(lensed, after) > residual_rms(camera, before):
+        return camera, before
+    return lensed, after
 
 
 def residual_rms(camera: Camera, matches: LineMatches) -> float:

@@ -24,9 +24,9 @@ from ..detect.pixels import BRIGHT_LINES, EITHER_LINES, oriented, to_gray
 from ..errors import DegenerateConfigurationError
 from ..register.matching import LineMatches, across, profile_peaks, project_samples
 from ..register.model import ModelLines, model_lines
-from ..solve.refine import refine_point_to_line
+from ..solve.refine import LensPrior, refine_point_to_line
 from .cold import calibrate_image
-from .line_fit import confirmed_keypoints, line_fit_std, residual_rms
+from .line_fit import confirmed_keypoints, lens_prior, line_fit_std, residual_rms
 from .result import TRACKED_METHODS, FrameResult
 from .working_size import at_working_size, to_frame_pixels
 
@@ -52,6 +52,11 @@ RECHECK_EVERY = 25
 #: the distance to the court centre)
 FIX_AFTER_FRAMES = 15
 FIX_SPREAD = 0.01
+#: a shot's lens is shared while its zoom holds; once the focal length has moved this share
+#: from the frame that last fitted k1, the next frame fits it again, under a prior about the
+#: shot's k1 that moves the frame's corner by :data:`TRACK_LENS_CORNER_PX` (px)
+LENS_REFIT_ZOOM = 0.05
+TRACK_LENS_CORNER_PX = 10.0
 
 
 def _thumbnail(gray: np.ndarray) -> np.ndarray:
@@ -83,20 +88,23 @@ def match_profiles(camera: Camera, gray: np.ndarray, model: ModelLines, search_p
 
 
 def track_frame(camera: Camera, gray: np.ndarray, model: ModelLines,
-                fixed_centre: np.ndarray | None = None, either: bool = False
-                ) -> tuple[Camera, LineMatches]:
+                fixed_centre: np.ndarray | None = None, either: bool = False,
+                lens: LensPrior | None = None) -> tuple[Camera, LineMatches]:
     """The camera of this frame from the previous one: match, refine, narrow the search (lines
-    of ``either`` polarity: :func:`match_profiles`)."""
+    of ``either`` polarity: :func:`match_profiles`). The lens stays the previous camera's unless
+    ``lens`` frees k1 under that prior (freed on every frame, k1 trades with the focal length:
+    0.25 % median focal error on pinhole renders against 0.11 %)."""
     matches = match_profiles(camera, gray, model, TRACK_SCHEDULE[0], either)
     for search in TRACK_SCHEDULE:
         matches = match_profiles(camera, gray, model, search, either)
         if len(matches.world) < 12:
             break
         start = camera if fixed_centre is None else Camera(
-            camera.focal_px, camera.R, fixed_centre, camera.principal_point)
+            camera.focal_px, camera.R, fixed_centre, camera.principal_point, k1=camera.k1,
+            k2=camera.k2)
         camera = refine_point_to_line(start, matches.world, matches.image, matches.normals,
                                       huber_px=1.5, max_iterations=6,
-                                      fix_centre=fixed_centre is not None)
+                                      fix_centre=fixed_centre is not None, lens=lens)
     return camera, match_profiles(camera, gray, model, TRACK_SCHEDULE[-1], either)
 
 
@@ -106,13 +114,16 @@ class Tracker:
 
     ``step(image)`` returns the frame's :class:`.FrameResult`; its ``method`` says how:
     ``five_point`` / ``homography`` (cold), ``tracked`` or ``tracked_fixed`` (the shot's fixed
-    position). ``shot`` counts the cuts seen.
+    position). ``shot`` counts the cuts seen. A shot's lens is its cold start's while the zoom
+    holds and is fitted again as the zoom moves (:data:`LENS_REFIT_ZOOM`; ``lens`` False: a
+    pinhole, no k1 fitted).
     """
 
     court: Court
     principal_point: np.ndarray | None = None
     fix_position: bool = True
     model: ModelLines | None = None
+    lens: bool = True
     shot: int = 0
     _camera: Camera | None = field(default=None, repr=False)
     _thumb: np.ndarray | None = field(default=None, repr=False)
@@ -123,6 +134,8 @@ class Tracker:
     _polarity: int = field(default=BRIGHT_LINES, repr=False)  # of the shot's lines
     _fractions: list[float] = field(default_factory=list, repr=False)  # the shot's, in order
     _explained: float | None = field(default=None, repr=False)  # the cold start's
+    _lens_std: dict[str, float] = field(default_factory=dict, repr=False)  # of the last fit
+    _lens_focal: float = field(default=0.0, repr=False)  # the focal length k1 was fitted at
 
     def __post_init__(self) -> None:
         self.model = self.model or model_lines(self.court)
@@ -154,7 +167,7 @@ class Tracker:
         return result
 
     def _cold(self, image: np.ndarray, gray: np.ndarray) -> FrameResult:
-        result = calibrate_image(image, self.court, self._pp, model=self.model)
+        result = calibrate_image(image, self.court, self._pp, model=self.model, lens=self.lens)
         self._since_check = 0
         if result.ok:
             self._start(result, gray)
@@ -169,11 +182,13 @@ class Tracker:
                                  TRACK_SCHEDULE[-1], self._polarity == EITHER_LINES)
         self._fractions = [len(matches.world) / max(matches.in_view, 1)]
         self._explained = cold.explained_fraction
+        self._lens_std = {k: v for k, v in cold.std.items() if k == "k1"}
+        self._lens_focal = cold.camera.focal_px
 
     def _recheck(self, image: np.ndarray, gray: np.ndarray, tracked: FrameResult) -> FrameResult:
         """Detect afresh; keep the track unless the detection explains the lines clearly better
         (then the track restarts from it)."""
-        cold = calibrate_image(image, self.court, self._pp, model=self.model)
+        cold = calibrate_image(image, self.court, self._pp, model=self.model, lens=self.lens)
         self._since_check = 0
         if cold.ok and cold.matched_fraction > tracked.matched_fraction + 0.1:
             self._reset()
@@ -185,9 +200,12 @@ class Tracker:
         self._camera, self._centres, self._fixed, self._fractions = None, [], None, []
 
     def _track(self, gray: np.ndarray, w: int, h: int) -> FrameResult | None:
+        prior = None
+        if self.lens and abs(self._camera.focal_px / self._lens_focal - 1) > LENS_REFIT_ZOOM:
+            prior = lens_prior(self._camera, gray.shape, self._camera.k1, TRACK_LENS_CORNER_PX)
         try:
             cam, matches = track_frame(self._camera, gray, self.model, self._fixed,
-                                       self._polarity == EITHER_LINES)
+                                       self._polarity == EITHER_LINES, prior)
         except (DegenerateConfigurationError, ValueError, np.linalg.LinAlgError, cv2.error):
             return None
         fraction = len(matches.world) / max(matches.in_view, 1)
@@ -196,6 +214,10 @@ class Tracker:
             return None
         self._camera = cam
         self._fractions.append(fraction)
+        if prior is not None:
+            self._lens_focal = cam.focal_px
+            self._lens_std = {k: v for k, v in line_fit_std(cam, matches, lens=True).items()
+                              if k == "k1"}
         method = TRACKED_METHODS[0] if self._fixed is None else TRACKED_METHODS[1]
         if self.fix_position and self._fixed is None:
             self._centres.append(cam.centre)
@@ -210,5 +232,6 @@ class Tracker:
         # a fixed centre is itself an estimate: the error bars are those of the frame's own
         # fit, the centre free
         return FrameResult("ok", cam, method, keypoints, {}, rms, fraction,
-                           std=line_fit_std(cam, matches), line_polarity=self._polarity,
+                           std={**line_fit_std(cam, matches), **self._lens_std},
+                           line_polarity=self._polarity,
                            explained_fraction=self._explained)

@@ -151,6 +151,15 @@ def _visible(H: np.ndarray, X: np.ndarray, Y: np.ndarray, image_size: ImageSize)
     return ok & inside_image(u, v, image_size)
 
 
+def _visible_through(camera: Camera, X: np.ndarray, Y: np.ndarray, image_size: ImageSize
+                     ) -> np.ndarray:
+    """Plane points that ``camera`` projects, through its lens, inside the image."""
+    uv = camera.project(np.column_stack([X.ravel(), Y.ravel(), np.zeros(X.size)]))
+    u, v = uv[:, 0].reshape(X.shape), uv[:, 1].reshape(X.shape)
+    with np.errstate(invalid="ignore"):
+        return np.isfinite(u) & inside_image(u, v, image_size)
+
+
 def _iou(a: np.ndarray, b: np.ndarray) -> float:
     union = int(np.count_nonzero(a | b))
     if union == 0:
@@ -181,7 +190,8 @@ def iou_part(H_gt: Any, H_pred: Any, image_size: ImageSize,
     H_gt, H_pred : (3, 3)
         Court plane (X, Y, 1) in metres -> image pixels.  Scale-invariant; with ``orient`` the
         sign is normalised by :func:`orient_homography`, so any non-zero multiple gives the
-        same IoU.
+        same IoU.  ``H_pred`` may be a :class:`.Camera`: B is then what it projects into the
+        image through its lens (a homography maps to undistorted pixels).
     image_size : (w, h)
         Image width and height, pixels.
     court_length, court_width : float
@@ -196,13 +206,17 @@ def iou_part(H_gt: Any, H_pred: Any, image_size: ImageSize,
         non-finite prediction.
     """
     Hg = as_homography(H_gt)
+    if orient:
+        Hg = orient_homography(Hg, image_size)
+    X, Y = plane_grid(court_length / 2, court_width / 2, cell_m)
+    if isinstance(H_pred, Camera):
+        return _iou(_visible(Hg, X, Y, image_size), _visible_through(H_pred, X, Y, image_size))
     try:
         Hp = as_homography(H_pred)
     except ValueError:
         return 0.0
     if orient:
-        Hg, Hp = orient_homography(Hg, image_size), orient_homography(Hp, image_size)
-    X, Y = plane_grid(court_length / 2, court_width / 2, cell_m)
+        Hp = orient_homography(Hp, image_size)
     return _iou(_visible(Hg, X, Y, image_size), _visible(Hp, X, Y, image_size))
 
 
@@ -285,13 +299,15 @@ def iou_whole(H_gt: Any, H_pred: Any, image_size: ImageSize,
 
 
 def pixels_on_ground(H: Any, image_size: ImageSize) -> np.ndarray:
-    """(h, w, 2): the court point (m) each pixel centre sees through ``H``, NaN where it does
-    not see the ground in front of the camera (above the horizon). Computed once a frame, for
-    every region scored on it."""
+    """(h, w, 2): the court point (m) each pixel centre sees through ``H`` (or a
+    :class:`.Camera`, through its lens), NaN where it does not see the ground in front of the
+    camera (above the horizon). Computed once a frame, for every region scored on it."""
     w, h = image_size
     v, u = np.mgrid[0:h, 0:w]
-    ground = back_project_pixels(orient_homography(H, image_size),
-                                 np.column_stack([u.ravel(), v.ravel()]))
+    pixels = np.column_stack([u.ravel(), v.ravel()]).astype(float)
+    if isinstance(H, Camera):
+        return H.backproject_to_ground(pixels).reshape(h, w, 2)
+    ground = back_project_pixels(orient_homography(H, image_size), pixels)
     return ground.reshape(h, w, 2)
 
 

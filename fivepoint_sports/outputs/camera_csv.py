@@ -39,8 +39,10 @@ INPUT_ERRORS = ("missing", "unreadable", "no_images", "too_large")
 #: the columns of the standard deviations (``FrameRecord.std``): focal (px), centre (m), pan,
 #: tilt and roll (deg)
 STD_COLUMNS = tuple(f"std_{name}" for name in STD_NAMES)
+#: the lens' columns (CONVENTIONS.md's radial distortion; 0 and 0 for a pinhole)
+LENS_COLUMNS = ("k1", "k2")
 #: the columns a calibration run writes after :data:`CSV_COLUMNS`, in CONVENTIONS.md's order
-RUN_COLUMNS = ("method", "matched_fraction", "time_ms", *STD_COLUMNS)
+RUN_COLUMNS = ("method", "matched_fraction", "time_ms", *STD_COLUMNS, *LENS_COLUMNS, "std_k1")
 
 
 def _fmt(value: Any) -> str:
@@ -52,8 +54,9 @@ def _fmt(value: Any) -> str:
 
 
 def camera_fields(camera: Camera) -> dict[str, float]:
-    """The numeric CSV fields of a camera; the homography is normalised to h33 = 1 where it can
-    be (else to unit norm), signed so that visible ground points have w > 0."""
+    """The numeric CSV fields of a camera (its lens' ``k1``, ``k2`` too, for a writer with those
+    columns); the homography (to undistorted pixels) is normalised to h33 = 1 where it can be
+    (else to unit norm), signed so that visible ground points have w > 0."""
     pan, tilt, roll = camera.angles_deg
     H = camera.homography
     if abs(H[2, 2]) > 1e-12 and H[2, 2] > 0:
@@ -61,20 +64,23 @@ def camera_fields(camera: Camera) -> dict[str, float]:
     fields = {"focal_px": camera.focal_px, "cx": camera.principal_point[0],
               "cy": camera.principal_point[1], "cam_x": camera.centre[0],
               "cam_y": camera.centre[1], "cam_z": camera.centre[2], "pan_deg": pan,
-              "tilt_deg": tilt, "roll_deg": roll}
+              "tilt_deg": tilt, "roll_deg": roll, "k1": camera.k1, "k2": camera.k2}
     fields.update({f"h{r + 1}{c + 1}": H[r, c] for r in range(3) for c in range(3)})
     return fields
 
 
 def camera_from_row(row: Mapping[str, str]) -> Camera | None:
-    """The camera of a CSV row (None where ``status`` is not ``ok``)."""
+    """The camera of a CSV row (None where ``status`` is not ``ok``), with its lens where the
+    row has ``k1``, ``k2`` (a pinhole where not)."""
     if row.get("status") != "ok":
         return None
     f = float(row["focal_px"])
-    return Camera.from_angles(float(row["pan_deg"]), float(row["tilt_deg"]),
-                              float(row["roll_deg"]),
-                              [float(row["cam_x"]), float(row["cam_y"]), float(row["cam_z"])],
-                              f, [float(row["cx"]), float(row["cy"])])
+    camera = Camera.from_angles(float(row["pan_deg"]), float(row["tilt_deg"]),
+                                float(row["roll_deg"]),
+                                [float(row["cam_x"]), float(row["cam_y"]), float(row["cam_z"])],
+                                f, [float(row["cx"]), float(row["cy"])])
+    k1, k2 = (float(row.get(k) or 0.0) for k in LENS_COLUMNS)
+    return camera if k1 == 0.0 and k2 == 0.0 else camera.with_lens(k1, k2)
 
 
 class CameraCsvWriter:

@@ -138,3 +138,22 @@ def test_hard_indoor_floor(sport: str, seed: int, frame: int) -> None:
     assert result.ok, result.status
     assert abs(result.camera.focal_px / truth.focal_px - 1) < 0.02
     assert rotation_error_deg(result.camera.R, truth.R) < 0.3
+
+
+@pytest.mark.parametrize(("sport", "seed"), [("soccer", 5), ("tennis", 6), ("basketball", 5)])
+def test_a_broadcast_lens_is_measured_and_the_focal_comes_back(sport: str, seed: int) -> None:
+    """Through a zoom lens of the pincushion real broadcasts show (7.4e-8 px^-2 at 1280 px),
+    the cold fit reads k1 and its focal length is the lens' own, not the pinhole's that bends
+    the error into the zoom (+1.1 % on such renders before)."""
+    court = load_court(sport)
+    path = broadcast_camera_path(court, 1, seed=seed, cuts=False)
+    truth = path.cameras[0].with_lens(7.4e-8 * path.cameras[0].focal_px ** 2)
+    image, _ = render_frame(court, truth, (1280, 720), seed=seed)
+    result = calibrate_image(image, court)
+    assert result.ok, result.status
+    assert result.camera.k1 == pytest.approx(truth.k1, rel=0.1)
+    assert abs(result.camera.focal_px / truth.focal_px - 1) < 0.005
+    assert 0 < result.std["k1"] < 0.5
+    # and a pinhole's frame keeps its pinhole
+    image, _ = render_frame(court, path.cameras[0], (1280, 720), seed=seed)
+    assert abs(calibrate_image(image, court).camera.k1) < 0.1 * truth.k1

@@ -159,3 +159,25 @@ def test_a_killed_run_loses_nothing_and_resumes(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     frames = [int(r["frame"]) for r in csv.DictReader(open(out))]
     assert sorted(frames) == list(range(100)) and len(frames) == 100
+
+
+def test_a_shot_through_a_zoom_lens_shares_its_k1_and_follows_the_zoom(tmp_path: Path) -> None:
+    """Through the pincushion real broadcasts show, falling as the lens zooms in: a tracked
+    shot keeps its cold start's k1 while the zoom holds, fits it again once the focal length
+    has moved, and stays within 10 % of the lens' own."""
+    out = tmp_path / "zoom.mp4"
+    render_clip("soccer", out, frames=48, seed=3, cuts=False, lens=7.4e-8)
+    truth = [camera_from_row(r) for r in read_camera_csv(out.with_name("zoom_truth.csv"))]
+    assert truth[-1].focal_px / truth[0].focal_px - 1 > 0.06  # the clip zooms in
+    tracker = Tracker(load_court("soccer"))
+    k1, k1_err, focal_err = [], [], []
+    for frame in read_frames(str(out)):
+        result = tracker.step(frame.image)
+        assert result.ok, (frame.index, result.status)
+        t = truth[frame.index]
+        k1.append(result.camera.k1)
+        k1_err.append(abs(result.camera.k1 / t.k1 - 1))
+        focal_err.append(abs(result.camera.focal_px / t.focal_px - 1))
+    assert max(k1_err) < 0.1 and np.median(focal_err) < 0.005
+    assert len(set(k1)) >= 2  # fitted again as the zoom moved
+    assert k1[1:10] == [k1[0]] * 9  # and shared while it held
