@@ -87,9 +87,6 @@ PLOTS = "plots"
 PLOT_NAMES = ("focal_px", "pan_deg", "tilt_deg", "roll_deg", "reproj_rms_px")
 STATUS = "status"
 
-#: entities cleared recursively (they have per-frame children)
-_RECURSIVE = {WORLD_CAMERA}
-
 # -- colours (RGB) ----------------------------------------------------------------------------
 COURT_RGB = (235, 235, 235)
 OBJECT_RGB = (255, 170, 60)
@@ -110,9 +107,19 @@ FOOTPRINT_RGB = (80, 255, 120)
 IMAGE_CLIP = 4.0
 
 
-def object_polylines(court: Court) -> list[np.ndarray]:
-    """The court's reference objects as (K, 3) polylines: post axes (cylinders base to top),
-    quad outlines (nets, backboards; closed) and rings (rims)."""
+def densified(polyline: np.ndarray, step_m: float) -> np.ndarray:
+    """``polyline`` (K, 3) with points every ``step_m`` or less along each segment (a straight
+    segment bends through a lens: its ends alone would draw it straight)."""
+    pieces = [polyline[:1]]
+    for a, b in zip(polyline[:-1], polyline[1:]):
+        n = max(1, int(math.ceil(float(np.linalg.norm(b - a)) / step_m)))
+        pieces.append(a + (b - a) * (np.arange(1, n + 1) / n)[:, None])
+    return np.vstack(pieces)
+
+
+def object_polylines(court: Court, step_m: float = 0.25) -> list[np.ndarray]:
+    """The court's reference objects as (K, 3) polylines, a point every ``step_m`` or less: post
+    axes (cylinders base to top), quad outlines (nets, backboards; closed) and rings (rims)."""
     out: list[np.ndarray] = []
     for obj in court.objects:
         for base, top, _radius in obj.cylinders:
@@ -125,7 +132,7 @@ def object_polylines(court: Court) -> list[np.ndarray]:
             c = np.asarray(centre, dtype=float)
             out.append(np.column_stack([c[0] + radius * np.cos(a), c[1] + radius * np.sin(a),
                                         np.full_like(a, c[2])]))
-    return out
+    return [densified(p, step_m) for p in out]
 
 
 def project_polylines(camera: Camera, polylines: list[np.ndarray],
@@ -240,7 +247,7 @@ class Recording:
         self._closed = False
         self._live: set[str] = set()
         self._court_polys = court.polylines(line_step_m)
-        self._object_polys = object_polylines(court)
+        self._object_polys = object_polylines(court, line_step_m)
         self._point_radius = 0.006 * max(court.length, court.width)
 
         self.rec = rr.RecordingStream(application_id, recording_id=recording_id)
@@ -419,8 +426,8 @@ class Recording:
                 image_size = (max(1, round(2 * cx)), max(1, round(2 * cy)))
             self._log_calibrated(log, camera, result, image_size, encoded)
 
-        for path in sorted(self._live - logged):
-            rec.log(path, rr.Clear(recursive=path in _RECURSIVE))
+        for path in sorted(self._live - logged):  # each entity logged, the camera's image too
+            rec.log(path, rr.Clear(recursive=False))
         self._live = logged
 
     def _log_calibrated(self, log: Any, camera: Camera, result: Any,

@@ -22,7 +22,7 @@ from fivepoint_sports.outputs.construction import (
     l2_image_direction,
     segment_through,
 )
-from fivepoint_sports.outputs.recording import Recording
+from fivepoint_sports.outputs.recording import Recording, object_polylines
 
 W, H = 320, 180
 REFERENCE = "right_near_goal_post_top"
@@ -298,7 +298,8 @@ def test_recording_timelines_and_clears(recorded):
                    "birdseye/E_prime", "birdseye/L2", "birdseye/L3", "birdseye/footprint",
                    "image/keypoints", "image/court", "plots/focal_px", "plots/reproj_rms_px"):
         assert frames_with(rows[entity], "Clear:is_recursive") == [1], entity
-    assert at_frame(rows["world/camera"], 1, "Clear:is_recursive") == [True]
+    assert at_frame(rows["world/camera"], 1, "Clear:is_recursive") == [False]
+    assert at_frame(rows["world/camera/image"], 1, "Clear:is_recursive") == [False]
     # ... and the homography-only frame has no off-plane construction (nor an rms)
     for entity in ("birdseye/Pe", "birdseye/E_prime", "birdseye/L3"):
         assert not [r for r in rows[entity] if r["frame"] == 2], entity
@@ -334,6 +335,31 @@ def test_frames_without_image_or_time(tmp_path, scene):
     assert frames_with(rows["birdseye/G_prime"], "Clear:is_recursive") == [6]
     assert all("time" not in r for r in rows["birdseye/G_prime"])
     assert at_frame(rows["world/camera/image"], 5, "Pinhole:resolution") == [[W, H]]
+
+
+def test_the_court_is_drawn_back_through_the_lens(tmp_path, scene):
+    """A lensed camera's court and posts are drawn where it projects them: bent lines, not the
+    pinhole's straight ones."""
+    court, cam, keypoints, _, _ = scene
+    lensed = cam.with_lens(0.3)
+    path = tmp_path / "lens.rrd"
+    with Recording(path, court, blueprint=False) as rec:
+        rec.log_frame(index=0, result=FrameResult("ok", lensed, "homography", keypoints),
+                      image_size=(W, H))
+    rows, _, _ = read_rrd(path)
+    world = court.polylines(0.25) + object_polylines(court)
+    drawn = np.vstack([lensed.project(p) for p in world])
+    drawn = drawn[np.isfinite(drawn).all(axis=1)]
+    bows = []
+    for strip in at_frame(rows["image/court"], 0, "LineStrips2D:strips"):  # posts among them
+        uv = np.array(strip, float)
+        a, b = uv[0], uv[-1]  # its farthest point from the chord: 0 for a straight strip
+        if np.linalg.norm(b - a) > 1.0:  # not a closed ring
+            bows.append(max(abs(_cross2(b - a, p - a)) / np.linalg.norm(b - a) for p in uv))
+        # each vertex is the lensed projection of a court point (stored as float32)
+        gap = np.linalg.norm(uv[:, None] - drawn[None], axis=2).min(axis=1)
+        assert gap.max() < 1e-3
+    assert max(bows) > 2.0  # px: the lens bends the long lines
 
 
 def _free_port() -> int:
