@@ -1,6 +1,7 @@
-"""Are the frames pinhole? The bow of long straight court lines, and what a bow does to our focal.
+"""Are the frames pinhole? The bow of long straight court lines, the lens we fit, and what a bow
+does to our focal with and without the lens model.
 
-CONVENTIONS.md fixes a pinhole camera: a straight court line images as a straight line. A lens
+A pinhole camera images a straight court line as a straight line. A lens
 with radial distortion ``p_d = c + (p - c)(1 + k |p - c|^2)`` (pixels about the principal point
 ``c``) bends it: a line at signed distance ``d`` from ``c`` leaves its chord by the parabola
 ``k d s^2`` along it (``s`` along the line), so each line's quadratic coefficient over ``d``
@@ -15,11 +16,17 @@ estimates ``k``. ``k > 0`` is pincushion (lines bow towards the centre), ``k < 0
    gives a corner of a 1280 x 720 frame relative to its centre (``k r^3``, r = 734 px).
    Datasets: WC14 and VNL (``../shared/data``, when present) and the project's soccer renders
    (pinhole by construction: what the measurement reads on straight lines).
+   **1b.** The lens our calibration fits (``k1`` of CONVENTIONS.md's radial model, as ``k1 /
+   f^2`` in the same px^-2 of a 1280-wide frame): median over the frames calibrated with a
+   lens, the share above 0, and the corner shift; beside the bows, the same question asked of
+   the whole line fit.
 2. **The measurement checked, and what a bow costs**: the soccer renders warped with a
    pincushion of the largest measured ``k`` (and half of it): the ``k`` that part 1 reads on
    them (it reads a known pincushion short, and the pinhole renders a little negative: compare
-   the real frames' reading with these, not with 0), and the signed median focal error of our
-   calibration against the true camera.
+   the real frames' reading with these, not with 0), the signed median focal error of our
+   calibration against the true camera, as a pinhole (``lens=False``) and with the lens fitted,
+   the median |focal error| and rotation error with the lens, and how far its ``k1`` is from the
+   warp's (``k f^2``).
 
 Run::
 
@@ -62,7 +69,8 @@ CORNER_PX = float(np.hypot(640, 360))
 
 def line_bows(image: np.ndarray, court: Court, model: ModelLines) -> list[tuple[float, float]]:
     """(k, length) of each long straight court line in ``image``, judged by our own camera."""
-    result = calibrate_image(image, court, model=model, find_reference=False, keep_debug=True)
+    result = calibrate_image(image, court, model=model, find_reference=False, keep_debug=True,
+                             lens=False)  # the bow against a pinhole's straight lines
     if not result.ok:
         return []
     c = result.camera.principal_point
@@ -141,6 +149,25 @@ def bow_row(name: str, frames: Iterator[np.ndarray], court: Court, model: ModelL
             f"{100 * np.mean(np.array(ks) > 0):>9.0f} % {k * CORNER_PX ** 3:>+11.1f}"), k
 
 
+def fitted_lens_row(name: str, frames: Iterator[np.ndarray], court: Court, model: ModelLines
+                    ) -> str:
+    """The lens our calibration fits (``k1 / f^2``, px^-2 of a 1280-wide frame, as the bows
+    read it) over the frames it calibrates: median, share above 0, frames with a lens."""
+    ks, n = [], 0
+    for image in frames:
+        result = calibrate_image(image, court, model=model)
+        if result.ok:
+            n += 1
+            cam = result.camera
+            if not cam.is_pinhole:
+                ks.append(cam.k1 / cam.focal_px ** 2 * (image.shape[1] / 1280) ** 2)
+    if not ks:
+        return f"{name:<22} {n:>6} calibrated, none with a lens fitted"
+    k = float(np.median(ks))
+    return (f"{name:<22} {n:>6} {len(ks):>6} {k:>+12.2e} {100 * np.mean(np.array(ks) > 0):>9.0f} %"
+            f" {k * CORNER_PX ** 3:>+11.1f}")
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--frames", type=int, default=20, help="renders (default 20)")
@@ -168,23 +195,56 @@ def main(argv: list[str] | None = None) -> int:
             measured.append(k)
     row, _ = bow_row("renders soccer", (im for im, _ in renders), soccer, models["soccer"])
     print(row, flush=True)
+    print("\n1b. the lens the calibration fits (k1 / f^2 in px^-2 of a 1280-wide frame)")
+    print(f"{'dataset':<22} {'frames':>6} {'lensed':>6} {'median k':>12} {'k > 0':>11} "
+          f"{'corner px':>11}")
+    for name, court_name in (("wc14", "soccer"), ("volleyball_vnl", "volleyball")):
+        if (DATA / name / "annotations.json").exists():
+            court = load_court(court_name)
+            print(fitted_lens_row(name, data_frames(name, args.limit), court,
+                                  models[court_name]), flush=True)
+    print(fitted_lens_row("renders soccer", (im for im, _ in renders), soccer,
+                          models["soccer"]), flush=True)
     k_real = max(measured) if measured else 7e-8
     print(f"\n2. soccer renders warped by a pincushion (k = {k_real:.2e}: "
           f"{'the largest measured' if measured else 'no data: a typical WC14 value'})")
     print(f"{'k applied':>10} {'k measured':>11} {'calibrated':>11} "
-          f"{'focal error, signed median':>27}")
+          f"{'focal, pinhole':>15} {'focal, lens':>12} {'|focal|, lens':>14} "
+          f"{'rot, lens':>10} {'k1 error':>9}")
     for k in (0.0, k_real / 2, k_real):
         warped = [(pincushion(image, k) if k else image, truth) for image, truth in renders]
         _, k_read = bow_row("", (im for im, _ in warped), soccer, models["soccer"])
-        errs = []
+        pinhole, lensed, absolute, rotation, k1_err = [], [], [], [], []
         for image, truth in warped:
-            result = calibrate_image(image, soccer, model=models["soccer"])
-            if result.ok:
-                errs.append(result.camera.focal_px / truth.focal_px - 1)
-        e = f"{100 * np.median(errs):+.2f} %" if errs else "-"
-        print(f"{k:>10.2e} {k_read:>+11.2e} {len(errs):>5} / {len(renders):<4} {e:>27}",
-              flush=True)
+            for lens, errs in ((False, pinhole), (True, lensed)):
+                result = calibrate_image(image, soccer, model=models["soccer"], lens=lens)
+                if result.ok:
+                    errs.append(result.camera.focal_px / truth.focal_px - 1)
+                    if lens:
+                        absolute.append(abs(errs[-1]))
+                        rotation.append(rotation_error_deg(result.camera.R, truth.R))
+                        # k px^-2 at this frame's size is k1 = k f^2 on normalised coordinates
+                        true_k1 = k * truth.focal_px ** 2
+                        k1_err.append(abs(result.camera.k1 - true_k1) / true_k1 if k else
+                                      abs(result.camera.k1))
+        k1_text = _median(k1_err, 100.0, ".1f") + " %" if k else _median(k1_err, 1.0, ".3f")
+        print(f"{k:>10.2e} {k_read:>+11.2e} {len(lensed):>5} / {len(renders):<4} "
+              f"{_median(pinhole):>13} % {_median(lensed):>10} % "
+              f"{_median(absolute, fmt='.2f'):>12} % {_median(rotation, 1.0, '.3f'):>10} "
+              f"{k1_text:>9}", flush=True)
+    print("k1 error: |k1 - k f^2| / (k f^2) with a lens applied, |k1| without; rot: median "
+          "rotation error (deg)")
     return 0
+
+
+def _median(a: list[float], scale: float = 100.0, fmt: str = "+.2f") -> str:
+    return f"{scale * np.median(a):{fmt}}" if a else "-"
+
+
+def rotation_error_deg(R: np.ndarray, R_true: np.ndarray) -> float:
+    """The angle (deg) of the rotation between two camera rotations."""
+    c = (np.trace(R @ R_true.T) - 1) / 2
+    return float(np.degrees(np.arccos(np.clip(c, -1.0, 1.0))))
 
 
 if __name__ == "__main__":

@@ -161,7 +161,7 @@ TARGETS = {
 CSV_FIELDS = (
     "dataset", "frame", "status", "error", "method", "time_ms", "n_points", "reproj_rms_px",
     "matched_fraction", "explained_fraction",
-    "focal_px", "cam_x", "cam_y", "cam_z", "pan_deg", "tilt_deg", "roll_deg",
+    "focal_px", "cam_x", "cam_y", "cam_z", "pan_deg", "tilt_deg", "roll_deg", "k1",
     "iou_part", "iou_whole", "iou_court", "iou_paint", "iou_three_point", "iou_centre_circle",
     "goal_in_view", "focal_rel_err", "position_err_m",
     "rotation_err_deg", "kp_n", "kp_median_px", "kp_max_px", "reproj_n", "reproj_median_px",
@@ -216,18 +216,27 @@ class OracleResult:
 Calibrator = Callable[[np.ndarray, Court, Truth], Any]
 
 
-def pipeline_calibrator() -> tuple[Calibrator | None, str]:
-    """``calibrate_image`` with the default principal point (the image centre), or None and why
-    not.  The truth is never passed to it."""
+def pipeline_calibrator(lens: bool = True) -> tuple[Calibrator | None, str]:
+    """``calibrate_image`` with the default principal point (the image centre), its lens
+    fitted (``lens``) or a pinhole, or None and why not.  The truth is never passed to it."""
     try:
         from fivepoint_sports.frames.cold import calibrate_image
     except ImportError as exc:
         return None, f"fivepoint_sports.frames.cold is not importable ({exc})"
 
     def run(image: np.ndarray, court: Court, truth: Truth) -> Any:
-        return calibrate_image(image, court)
+        return calibrate_image(image, court, lens=lens)
 
-    return run, "fivepoint_sports.frames.cold.calibrate_image"
+    return run, "fivepoint_sports.frames.cold.calibrate_image" + ("" if lens else
+                                                                  " (lens=False: a pinhole)")
+
+
+def scored_view(out: FrameOutcome) -> Any:
+    """What the image-space scores judge a calibration by: its camera where it has a lens
+    (the court as it draws it through the lens), else its homography."""
+    if out.camera is not None and not out.camera.is_pinhole:
+        return out.camera
+    return out.H
 
 
 class Oracle:
@@ -322,6 +331,8 @@ class FrameOutcome:
     rotation_deg: float = float("nan")
     kp_errors: list[float] = field(default_factory=list)
     reproj_errors: list[float] = field(default_factory=list)
+    #: each annotated point's distance from the image centre over the half-diagonal
+    point_radius: list[float] = field(default_factory=list)
     #: |error| / reported std of focal, cam x, y, z, pan, tilt, roll (NaN without a std)
     std_ratio: np.ndarray = field(default_factory=lambda: np.full(7, np.nan))
     #: IoU in the image of each annotated court region (basketball): court, paint, ... (NaN
@@ -398,6 +409,9 @@ def score_points(out: FrameOutcome, truth: Truth) -> None:
     camera puts behind itself counts as a miss of unknown size (inf)."""
     errs = keypoint_errors(predicted_pixels(out, truth.points_m), truth.points)
     out.reproj_errors = [errs.get(n, math.inf) for n in truth.points]
+    w, h = truth.image_size
+    out.point_radius = [math.hypot(u - w / 2, v - h / 2) / math.hypot(w / 2, h / 2)
+                        for u, v in (truth.points[n][:2] for n in truth.points)]
 
 
 def safely(out: FrameOutcome, fn: Callable[[], None]) -> None:
@@ -533,8 +547,10 @@ def run_wc14_batch(limit: int | None, tmp: Path, track: bool) -> dict[str, tuple
         r = rows.get(t.frame)
         iou = 0.0
         if r is not None and r["status"] == "ok":
+            cam = camera_from_row(r)  # through its lens, where the row has one
             H = np.array([float(r[f"h{i}{j}"]) for i in (1, 2, 3) for j in (1, 2, 3)])
-            iou = iou_part(t.H, H.reshape(3, 3), t.image_size, length, width)
+            iou = iou_part(t.H, cam if cam is not None and not cam.is_pinhole else
+                           H.reshape(3, 3), t.image_size, length, width)
         scored[t.frame] = (r["method"] if r is not None else "", iou)
     return scored
 
@@ -570,7 +586,8 @@ def run_wc14(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome],
 
         def score(out: FrameOutcome = out, truth: Truth = truth) -> None:
             if out.ok:
-                out.iou_part = iou_part(truth.H, out.H, truth.image_size, length, width)
+                out.iou_part = iou_part(truth.H, scored_view(out), truth.image_size, length,
+                                        width)
                 out.iou_whole = iou_whole(truth.H, out.H, truth.image_size, length, width)
                 score_camera(out, truth)
 
@@ -694,7 +711,7 @@ def run_gasby(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome]
 
         def score(out: FrameOutcome = out, truth: Truth = truth) -> None:
             if out.ok and out.H is not None:
-                ground = pixels_on_ground(out.H, truth.image_size)
+                ground = pixels_on_ground(scored_view(out), truth.image_size)
                 out.region_iou = {k: region_iou(ground, inside[k], polys)
                                   for k, polys in truth.regions.items()}
 
@@ -876,7 +893,7 @@ class FrameCsv:
             pan, tilt, roll = o.camera.angles_deg
             row.update(focal_px=o.camera.focal_px, cam_x=o.camera.centre[0],
                        cam_y=o.camera.centre[1], cam_z=o.camera.centre[2], pan_deg=pan,
-                       tilt_deg=tilt, roll_deg=roll)
+                       tilt_deg=tilt, roll_deg=roll, k1=o.camera.k1)
         if o.H is not None:
             H = o.H / o.H[2, 2] if abs(o.H[2, 2]) > 1e-12 else o.H / np.linalg.norm(o.H)
             row.update({f"h{r + 1}{c + 1}": H[r, c] for r in range(3) for c in range(3)})
@@ -1061,9 +1078,32 @@ def point_rows(key: str, outs: list[FrameOutcome]) -> list[Row]:
                     "-" if not errs else f"{p90:.2f} / {s.mean:.2f}",
                     f"<= {TARGETS['vnl_kp_p90']:g} (p90)" if vnl else "",
                     _check(p90, TARGETS["vnl_kp_p90"], False) if errs and vnl else None))
+    rows.append(radial_points_row(name, outs))
     rows.append(wrong_points_row(name, outs))
     rows.append(time_row(name, outs, size, False))
     return rows
+
+
+#: the outer part of a frame, where a lens bends the most: points farther from the centre than
+#: this share of the half-diagonal
+OUTER_RADIUS = 2 / 3
+
+
+def radial_points_row(name: str, outs: list[FrameOutcome]) -> Row:
+    """The point error (median / p90, px) of the annotated points within :data:`OUTER_RADIUS`
+    of the centre and beyond it: a lens shows in the outer part."""
+    parts = {"inner": [], "outer": []}
+    for o in outs:
+        if o.ok:
+            for e, r in zip(o.reproj_errors, o.point_radius):
+                parts["outer" if r > OUTER_RADIUS else "inner"].append(e)
+    text = []
+    for part, errs in parts.items():
+        a = np.array(errs, float)
+        text.append(f"{part} {np.median(a):.2f} / {np.percentile(a, 90):.2f} (n={len(a)})"
+                    if len(a) else f"{part} -")
+    return Row(name, f"point error median / p90 (px), inner and outer (r > {OUTER_RADIUS:.2f} of "
+                     "the half-diagonal)", "; ".join(text), "", None)
 
 
 def wrong_points_row(name: str, outs: list[FrameOutcome]) -> Row:
@@ -1195,6 +1235,9 @@ def main(argv: list[str] | None = None) -> int:
                         choices=["wc14", "wc14-stability", "wc14-resolution", "wc14-batch", "vnl",
                                  "tennis", "dfl", "gasby", "wrong-court", "renders", "hard-floors"],
                         help="sections to leave out")
+    parser.add_argument("--no-lens", action="store_true",
+                        help="calibrate pinhole cameras (no lens fitted): the figures before "
+                             "the lens model, for comparison")
     parser.add_argument("--render-seeds", type=int, nargs="+", default=[RENDER_SEED],
                         help=f"render seeds, each a clip per sport, pooled (default "
                              f"{RENDER_SEED}; e.g. 2016 2 3 4 5: other camera rigs and light)")
@@ -1206,7 +1249,7 @@ def main(argv: list[str] | None = None) -> int:
         calib: Calibrator | None = oracle
         label = f"HARNESS SELF-TEST ({oracle.describe()}) -- not a result of the pipeline"
     else:
-        calib, label = pipeline_calibrator()
+        calib, label = pipeline_calibrator(lens=not args.no_lens)
         if calib is None:
             print(f"{label}: nothing to benchmark yet (python benchmarks/real_data.py --self-test "
                   "checks the harness on the ground truth)")
