@@ -6,8 +6,10 @@ The public API, flat (``from fivepoint_sports import ...``):
   :func:`refine` (bundle adjustment), :func:`calibrate_points` (any correspondences, error bars);
 - the camera and courts: :class:`Camera`, :func:`load_court`, :func:`list_courts`, :class:`Court`;
 - from images: :func:`calibrate_image` (one frame), :class:`Tracker` (a clip's frames in order),
-  :func:`calibrate_inputs` (every frame of images, folders and videos);
-- outputs: :func:`read_camera_csv` and :class:`CameraCsvWriter` (the CSV of CONVENTIONS.md),
+  :func:`iter_cameras` (every frame of images, folders and videos as the CLI calibrates them:
+  :class:`FrameRecord` s), :func:`calibrate_inputs` (the same with each frame's image);
+- outputs: :func:`read_camera_csv`, :func:`camera_from_row` and :class:`CameraCsvWriter` (the
+  CSV of CONVENTIONS.md),
   :class:`Recording` (rerun);
 - synthetic broadcasts with their truth: :func:`render_clip`, :func:`render_frame`.
 
@@ -31,11 +33,11 @@ from .solve.from_points import CalibrationResult, calibrate_points
 from .solve.refine import refine
 
 if TYPE_CHECKING:
-    from .batch.run import calibrate_inputs
+    from .batch.run import calibrate_inputs, iter_cameras
     from .frames.cold import calibrate_image
-    from .frames.result import FrameResult
+    from .frames.result import FrameRecord, FrameResult
     from .frames.tracking import Tracker
-    from .outputs.camera_csv import CameraCsvWriter, read_camera_csv
+    from .outputs.camera_csv import CameraCsvWriter, camera_from_row, read_camera_csv
     from .outputs.recording import Recording
     from .synth.clip import render_clip
     from .synth.renderer import render_frame
@@ -49,9 +51,12 @@ except PackageNotFoundError:  # run from a checkout that is not installed
 _LAZY = {
     "calibrate_image": "frames.cold",
     "FrameResult": "frames.result",
+    "FrameRecord": "frames.result",
     "Tracker": "frames.tracking",
     "calibrate_inputs": "batch.run",
+    "iter_cameras": "batch.run",
     "read_camera_csv": "outputs.camera_csv",
+    "camera_from_row": "outputs.camera_csv",
     "CameraCsvWriter": "outputs.camera_csv",
     "Recording": "outputs.recording",
     "render_clip": "synth.clip",
@@ -79,6 +84,7 @@ __all__ = [
     "Court",
     "CourtFileError",
     "DegenerateConfigurationError",
+    "FrameRecord",
     "FrameResult",
     "Recording",
     "Tracker",
@@ -87,6 +93,8 @@ __all__ = [
     "calibrate_image",
     "calibrate_inputs",
     "calibrate_points",
+    "camera_from_row",
+    "iter_cameras",
     "list_courts",
     "load_court",
     "read_camera_csv",

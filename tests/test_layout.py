@@ -98,8 +98,8 @@ def test_no_long_function_without_its_reason() -> None:
 
 #: the rooms from the bottom up: a module imports only from its own layer or those below
 #: (inside functions too; type-checking imports aside)
-LAYERS = (("camera", "geometry", "errors"), ("courts",), ("solve",), ("detect",), ("register",),
-          ("frames",), ("outputs",), ("batch",), ("synth", "lab"), ("cli",))
+LAYERS = (("camera", "geometry", "errors", "media"), ("courts",), ("solve",), ("detect",),
+          ("register",), ("frames",), ("outputs",), ("batch",), ("synth", "lab"), ("cli",))
 
 
 def layer(module: str) -> int:

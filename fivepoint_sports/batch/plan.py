@@ -14,21 +14,18 @@ from pathlib import Path
 
 import cv2
 
-from .sources import VIDEO_SUFFIXES, expand_inputs
+from ..media import is_video
+from .sources import expand_inputs, frame_positions
 
 #: frames per task of a parallel run unless told otherwise
 DEFAULT_CHUNK_FRAMES = 500
-
-
-def _is_video(path: str) -> bool:
-    return Path(path).suffix.lower() in VIDEO_SUFFIXES
 
 
 def sequences(paths: list[str]) -> list[list[str]]:
     """Inputs that follow one another as one camera's frames: each video alone, the images of
     one folder together (in name order); tracking runs within a sequence, a cut restarts it."""
     def key(p: str) -> tuple[str, str]:
-        return ("video", p) if _is_video(p) else ("images", str(Path(p).parent))
+        return ("video", p) if is_video(p) else ("images", str(Path(p).parent))
 
     return [list(group) for _, group in groupby(paths, key=key)]
 
@@ -46,7 +43,8 @@ def _video_length(path: str) -> int:
 @dataclass(frozen=True)
 class Chunk:
     """One task: frames ``start .. stop - 1`` of one video (``stop`` None: to its end), or the
-    images ``sources`` of one folder, in order.
+    images ``sources`` of one folder, in order, their frames ``indices`` (each image's position
+    among the run's images of its folder, :func:`.frame_positions`).
 
     Frames listed in ``skip`` (source, frame) are already done: they are read and tracked
     through (so that the frames after them track as they did) but not returned. ``files`` are
@@ -61,6 +59,7 @@ class Chunk:
     stop: int | None = None
     skip: frozenset[tuple[str, int]] = frozenset()
     expected: int = 0
+    indices: tuple[int, ...] = ()
 
     @property
     def label(self) -> str:
@@ -115,8 +114,10 @@ def plan_chunks(inputs: list[str], chunk_frames: int | None = None,
     done_by_source = _by_source(done)
     starts_by_source = None if shot_starts is None else _by_source(shot_starts)
     chunks: list[Chunk] = []
-    for group in sequences(expand_inputs(inputs)):
-        if _is_video(group[0]):
+    paths = expand_inputs(inputs)
+    position = dict(zip(paths, frame_positions(paths)))
+    for group in sequences(paths):
+        if is_video(group[0]):
             for path in group:
                 starts = None if starts_by_source is None else starts_by_source.get(path, set())
                 chunks.extend(_video_chunks(path, step, done_by_source.get(path, set()),
@@ -124,15 +125,19 @@ def plan_chunks(inputs: list[str], chunk_frames: int | None = None,
             continue
         for i in range(0, len(group), step or len(group)):
             piece = group[i:i + (step or len(group))]
-            missing = [k for k, p in enumerate(piece) if 0 not in done_by_source.get(p, ())]
+            index = [position[p] for p in piece]
+            missing = [k for k, p in enumerate(piece)
+                       if index[k] not in done_by_source.get(p, ())]
             if not missing:
                 continue
             cold = None if starts_by_source is None else {
-                k for k, p in enumerate(piece) if 0 in starts_by_source.get(p, ())}
-            piece = piece[_replay_from(missing[0], 0, cold):missing[-1] + 1]
-            skip = frozenset((p, 0) for p in piece if 0 in done_by_source.get(p, ()))
+                k for k, p in enumerate(piece) if index[k] in starts_by_source.get(p, ())}
+            first = _replay_from(missing[0], 0, cold)
+            piece, index = piece[first:missing[-1] + 1], index[first:missing[-1] + 1]
+            skip = frozenset((p, k) for p, k in zip(piece, index)
+                             if k in done_by_source.get(p, ()))
             chunks.append(Chunk(tuple(piece), tuple(os.path.abspath(p) for p in piece), False,
-                                skip=skip, expected=len(missing)))
+                                skip=skip, expected=len(missing), indices=tuple(index)))
     return chunks
 
 

@@ -31,21 +31,26 @@ if TYPE_CHECKING:  # it runs the chunks given here
 def chunk_results(chunk: Chunk, court: Court, *, model: ModelLines | None = None,
                   principal_point: np.ndarray | None = None, track: bool = True,
                   fix_position: bool = True, keep_debug: bool = False,
-                  max_pixels: int = MAX_PIXELS, lens: bool = True,
+                  max_pixels: int = MAX_PIXELS, lens: bool = True, fps: float | None = None,
                   ) -> Iterator[tuple[Frame, FrameResult | None]]:
     """The frames of a chunk not in ``chunk.skip``, each with its calibration (None for an input
     that could not be read, or is larger than ``max_pixels``: ``frame.error`` says why).
     Tracking (``track``) starts cold at the chunk's first frame; ``lens`` False: pinhole
-    cameras (no k1 fitted)."""
+    cameras (no k1 fitted). An image is the frame its position says (``chunk.indices``), at
+    ``frame / fps`` seconds given ``fps``."""
     model = model or model_lines(court)
     tracker = Tracker(court, principal_point, fix_position, model, lens) if track else None
-    for source, file in zip(chunk.sources, chunk.files):
+    indices = chunk.indices or (0,) * len(chunk.sources)
+    for source, file, position in zip(chunk.sources, chunk.files, indices):
         frames = read_frames(file, chunk.start if chunk.video else 0, max_pixels)
         try:
             for frame in frames:
                 if chunk.stop is not None and frame.index >= chunk.stop:
                     break
                 frame = replace(frame, source=source)
+                if not chunk.video:
+                    frame = replace(frame, index=position,
+                                    time_s=position / fps if fps else None)
                 wanted = (source, frame.index) not in chunk.skip
                 if frame.image is None:
                     if wanted:
@@ -66,6 +71,7 @@ def calibrate_inputs(inputs: str | Path | Sequence[str | Path], court: Court | s
                      principal_point: np.ndarray | None = None, track: bool = True,
                      fix_position: bool = True, done: frozenset[tuple[str, int]] = frozenset(),
                      keep_debug: bool = False, chunk_frames: int | None = None,
+                     lens: bool = True, fps: float | None = None,
                      ) -> Iterator[tuple[Frame, FrameResult | None]]:
     """Every frame of the inputs with its calibration (None for an input that could not be
     read: ``frame.error`` says why), in order, as ``fivepoint calibrate`` does them::
@@ -78,14 +84,16 @@ def calibrate_inputs(inputs: str | Path | Sequence[str | Path], court: Court | s
     frames are tracked (``track``; ``fix_position``: once a shot's frames agree on the
     camera's position). Frames listed in ``done`` (source, index) are skipped, exactly those
     (see :func:`.plan_chunks`). With ``chunk_frames``, tracking restarts every that many
-    frames, as in a parallel run with the same chunks (which then gives the same rows)."""
+    frames, as in a parallel run with the same chunks (which then gives the same rows);
+    ``lens`` False gives pinhole cameras; a folder's images are at ``frame / fps`` seconds."""
     inputs = [str(inputs)] if isinstance(inputs, (str, Path)) else [str(i) for i in inputs]
     if not isinstance(court, Court):
         court = load_court(court)
     model = model_lines(court)
     for chunk in plan_chunks(inputs, chunk_frames, done):
         yield from chunk_results(chunk, court, model=model, principal_point=principal_point,
-                                 track=track, fix_position=fix_position, keep_debug=keep_debug)
+                                 track=track, fix_position=fix_position, keep_debug=keep_debug,
+                                 lens=lens, fps=fps)
 
 
 @dataclass(frozen=True)
@@ -93,8 +101,9 @@ class RunOptions:
     """How a run calibrates: ``principal_point`` (px, default each frame's centre), ``track``
     within each clip or folder of frames, ``fix_position`` once a shot's frames agree on it,
     ``debug_sheets``: every frame calibrated cold (no tracking), its debug sheet in its
-    record, ``max_pixels``: a larger frame is not decoded (``too_large``), and ``lens``: the
-    lens' k1 fitted (else pinhole cameras)."""
+    record, ``max_pixels``: a larger frame is not decoded (``too_large``), ``lens``: the
+    lens' k1 fitted (else pinhole cameras), and ``fps``: the frame rate of folders of frames
+    (their ``time_s``; None: no time)."""
 
     principal_point: np.ndarray | None = None
     track: bool = True
@@ -102,6 +111,7 @@ class RunOptions:
     debug_sheets: bool = False
     max_pixels: int = MAX_PIXELS
     lens: bool = True
+    fps: float | None = None
 
 
 def chunk_records(chunk: Chunk, court: Court, options: RunOptions = RunOptions(), *,
@@ -114,11 +124,34 @@ def chunk_records(chunk: Chunk, court: Court, options: RunOptions = RunOptions()
                                        track=options.track and not options.debug_sheets,
                                        fix_position=options.fix_position,
                                        keep_debug=options.debug_sheets,
-                                       max_pixels=options.max_pixels, lens=options.lens):
+                                       max_pixels=options.max_pixels, lens=options.lens,
+                                       fps=options.fps):
         record = FrameRecord.of(frame, result)
         if options.debug_sheets and result is not None:
             record.debug_sheet = debug_sheet_jpeg(frame.image, result, court)
         yield record, frame.image
+
+
+def iter_cameras(inputs: str | Path | Sequence[str | Path], court: Court | str | Path,
+                 **options: Any) -> Iterator[FrameRecord]:
+    """The record of every frame of the inputs, in order, from the engine of ``fivepoint
+    calibrate`` (the same rows as its CSV)::
+
+        for frame in iter_cameras("match.mp4", court="soccer"):
+            frame.source, frame.frame, frame.time_s, frame.status, frame.camera, frame.std
+
+    ``inputs``: image files, folders of frames, globs or videos; ``court``: a
+    :class:`.Court`, a court name or a YAML path; ``options``: those of :class:`RunOptions`
+    (``track=False``, ``lens=False``, ``fps=25``, ...). A frame that could not be read is
+    a record with ``error`` set."""
+    inputs = [str(inputs)] if isinstance(inputs, (str, Path)) else [str(i) for i in inputs]
+    if not isinstance(court, Court):
+        court = load_court(court)
+    run_options, model = RunOptions(**options), model_lines(court)
+    for chunk in plan_chunks(inputs):
+        with closing(chunk_records(chunk, court, run_options, model=model)) as records:
+            for record, _ in records:
+                yield record
 
 
 #: how often (s) a parallel task sends the records it has done (and at its end)

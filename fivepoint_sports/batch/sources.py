@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import glob
+import re
 from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -10,7 +11,8 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-IMAGE_SUFFIXES = {".jpg", ".jpeg", ".png", ".bmp", ".tif", ".tiff", ".webp"}
+from ..media import IMAGE_SUFFIXES, VIDEO_SUFFIXES, is_video
+
 #: the largest frame (pixels) a run decodes, by default: 8K is 33 million; a 40000 x 30000 PNG
 #: of 3.5 MB made OpenCV raise, and a 20000 x 20000 one took 2.4 GB (``--max-pixels``)
 MAX_PIXELS = 100_000_000
@@ -18,7 +20,6 @@ MAX_PIXELS = 100_000_000
 #: container gives is ``truncated`` (containers estimate the count, some by a frame or two)
 TRUNCATED_SLACK = 2
 TRUNCATED_SHARE = 0.01
-VIDEO_SUFFIXES = {".mp4", ".mov", ".avi", ".mkv", ".m4v", ".mpg", ".mpeg", ".webm", ".ts"}
 
 
 @dataclass
@@ -32,18 +33,39 @@ class Frame:
     error: str = ""
 
 
+def natural_key(name: str) -> list[int | str]:
+    """Sort key of names in natural order: ``frame2`` before ``frame10``."""
+    return [int(t) if t.isdigit() else t for t in re.split(r"(\d+)", str(name))]
+
+
 def _folder_media(folder: Path) -> list[str]:
-    """The images and videos in ``folder`` (sorted; not in its sub-folders), or [] where it
-    holds none or cannot be listed."""
+    """The images and videos in ``folder`` (natural order; not in its sub-folders), or [] where
+    it holds none or cannot be listed."""
     try:
-        return [str(f) for f in sorted(folder.iterdir())
+        return [str(f) for f in sorted(folder.iterdir(), key=lambda f: natural_key(f.name))
                 if f.suffix.lower() in IMAGE_SUFFIXES | VIDEO_SUFFIXES and f.is_file()]
     except OSError:
         return []
 
 
+def frame_positions(paths: list[str]) -> list[int]:
+    """The ``frame`` of each expanded input (:func:`expand_inputs`): an image's position among
+    the run's images of its folder, in the order given (a folder's and a glob's in natural
+    order); 0 for a video (its frames are its own)."""
+    seen: dict[str, int] = {}
+    out = []
+    for path in paths:
+        if is_video(path):
+            out.append(0)
+            continue
+        folder = str(Path(path).resolve().parent)
+        out.append(seen.get(folder, 0))
+        seen[folder] = out[-1] + 1
+    return out
+
+
 def expand_inputs(inputs: list[str]) -> list[str]:
-    """Folders become their images and videos (sorted), globs their matches (a matched folder
+    """Folders become their images and videos (natural order), globs their matches (a matched folder
     its images and videos); other names stay as they are, and so does a folder without images
     or videos, or a glob that matches nothing: each is reported when read (a user's input
     never vanishes from the output). A file named twice (``*.jpg a*.jpg``) is read once, where
@@ -54,7 +76,7 @@ def expand_inputs(inputs: list[str]) -> list[str]:
         p = Path(item)
         names = [item]
         if not p.exists() and any(ch in item for ch in "*?["):
-            names = sorted(glob.glob(item)) or names
+            names = sorted(glob.glob(item), key=natural_key) or names
         for name in names:
             for path in (Path(name).is_dir() and _folder_media(Path(name))) or [name]:
                 key = Path(path).resolve()

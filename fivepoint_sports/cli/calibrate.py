@@ -61,6 +61,9 @@ FixedPosition = Annotated[bool, typer.Option(help="Within a shot, fix the camera
 MaxPixels = Annotated[int, typer.Option(
     min=1, help="Frames of more pixels than this are not decoded: their row says `too_large` "
                 "and the batch goes on (default 100 million; 8K is 33 million).")]
+Fps = Annotated[float | None, typer.Option(
+    min=1e-3, max=1000.0, help="Frame rate of folders and globs of frames: each image's "
+                               "time_s is its frame / FPS (default: no time).")]
 DebugDir = Annotated[Path | None, typer.Option(
     help="Write a picture per frame showing the line pixels, lines, fitted court and points "
          "(every frame cold).", file_okay=False)]
@@ -91,6 +94,7 @@ def calibrate(
     fixed_position: FixedPosition = True,
     lens: Lens = True,
     max_pixels: MaxPixels = MAX_PIXELS,
+    fps: Fps = None,
     debug_dir: DebugDir = None,
     principal_point: PrincipalPoint = None,
     workers: Workers = 1,
@@ -127,7 +131,7 @@ def calibrate(
                          starts if track and debug_dir is None else None)
     runner = _runner(workers, scheduler, len(chunks)) if parallel else None
     options = RunOptions(pp, track, fixed_position, debug_sheets=debug_dir is not None,
-                         max_pixels=max_pixels, lens=lens)
+                         max_pixels=max_pixels, lens=lens, fps=fps)
     progress = _Progress(chunks, quiet)
     try:
         with ExitStack() as stack:

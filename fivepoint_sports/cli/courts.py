@@ -8,10 +8,10 @@ from typing import Annotated
 import typer
 from rich.table import Table
 
-from ..batch.sources import IMAGE_SUFFIXES
 from ..courts.loader import list_courts, load_court
 from ..courts.model import Court
 from ..errors import CourtFileError
+from ..media import IMAGE_SUFFIXES
 from ..outputs.court_diagram import draw_birdseye
 from .common import check_output, console, fail
 

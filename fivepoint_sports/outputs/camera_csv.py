@@ -42,7 +42,8 @@ STD_COLUMNS = tuple(f"std_{name}" for name in STD_NAMES)
 #: the lens' columns (CONVENTIONS.md's radial distortion; 0 and 0 for a pinhole)
 LENS_COLUMNS = ("k1", "k2")
 #: the columns a calibration run writes after :data:`CSV_COLUMNS`, in CONVENTIONS.md's order
-RUN_COLUMNS = ("method", "matched_fraction", "time_ms", *STD_COLUMNS, *LENS_COLUMNS, "std_k1")
+RUN_COLUMNS = ("method", "matched_fraction", "time_ms", *STD_COLUMNS, "width", "height",
+               *LENS_COLUMNS, "std_k1")
 
 
 def _fmt(value: Any) -> str:
@@ -248,7 +249,13 @@ def record_fields(record: FrameRecord) -> dict[str, Any]:
             "status": record.status, "camera": record.camera,
             "reproj_rms_px": record.reproj_rms_px, "n_points": record.n_points,
             "method": record.method, "matched_fraction": record.matched_fraction,
-            "time_ms": record.time_ms, **{f"std_{k}": v for k, v in record.std.items()}}
+            "time_ms": record.time_ms, **{f"std_{k}": v for k, v in record.std.items()},
+            **image_size_fields(record.image_size)}
+
+
+def image_size_fields(size: tuple[int, int] | None) -> dict[str, int]:
+    """The ``width`` and ``height`` columns of a frame of ``size`` (none where unknown)."""
+    return {} if size is None else {"width": int(size[0]), "height": int(size[1])}
 
 
 class CsvSink:

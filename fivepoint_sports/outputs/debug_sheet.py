@@ -14,6 +14,7 @@ from ..courts.model import Court
 from ..detect.pixels import BRIGHT_LINES, DARK_LINES
 from ..frames.result import FrameRecord, FrameResult
 from ..frames.working_size import to_working_size
+from ..media import is_video
 
 FAMILY_COLOURS = ((0, 0, 255), (255, 128, 0), (0, 220, 255))  # BGR: red, blue, yellow
 
@@ -132,8 +133,9 @@ class DebugSheets:
         """Nothing to do: the sheets are files of their own."""
 
     def path(self, source: str, frame: int) -> Path:
-        """Where the sheet of ``frame`` of ``source`` goes."""
-        stem = Path(source).stem + (f"_{frame:06d}" if frame else "")
+        """Where the sheet of ``frame`` of ``source`` goes (a video's frames carry their index,
+        an image is its own)."""
+        stem = Path(source).stem + (f"_{frame:06d}" if frame and is_video(source) else "")
         return self.folder / f"{stem}.jpg"
 
     def write(self, record: FrameRecord, image: np.ndarray | None = None) -> None:

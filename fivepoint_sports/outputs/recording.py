@@ -246,6 +246,7 @@ class Recording:
         self._server: subprocess.Popen | None = None
         self._closed = False
         self._live: set[str] = set()
+        self._position = 0  # of the next frame written, in the run
         self._court_polys = court.polylines(line_step_m)
         self._object_polys = object_polylines(court, line_step_m)
         self._point_radius = 0.006 * max(court.length, court.width)
@@ -367,14 +368,21 @@ class Recording:
 
     # -- per frame ----------------------------------------------------------------------------
     def write(self, record: FrameRecord, image: np.ndarray | None = None) -> None:
-        """Log a run's frame from its record (a sink of the run, as the CSV is); an input that
+        """Log a run's frame from its record (a sink of the run, as the CSV is) at its position
+        in the run, so that the ``frame`` timeline runs over the whole batch (stills, folders,
+        several clips), its status line naming its file and its frame there; an input that
         gave no frame is not logged."""
         if not record.error:
-            self.log_frame(record.frame, record.time_s, image, record, record.image_size)
+            label = f"{Path(record.source).name} frame {record.frame}"
+            self.log_frame(self._position, record.time_s, image, record, record.image_size,
+                           label=label)
+            self._position += 1
 
     def log_frame(self, index: int, time_s: float | None = None, image: np.ndarray | None = None,
-                  result: Any = None, image_size: tuple[int, int] | None = None) -> None:
-        """Log one frame at ``frame = index`` (and ``time = time_s`` seconds when given).
+                  result: Any = None, image_size: tuple[int, int] | None = None,
+                  label: str | None = None) -> None:
+        """Log one frame at ``frame = index`` (and ``time = time_s`` seconds when given), its
+        status line starting with ``label`` (default ``frame <index>``).
 
         ``image`` is the frame, BGR (H, W, 3) or grey (H, W) uint8, or ``None``; ``result`` a
         :class:`~fivepoint_sports.frames.result.FrameResult` or ``FrameRecord`` (anything with
@@ -402,7 +410,7 @@ class Recording:
         status = "none" if result is None else str(getattr(result, "status", "none"))
         camera: Camera | None = getattr(result, "camera", None)
         ok = status == "ok" and camera is not None
-        rec.log(STATUS, rr.TextLog(f"frame {index}: {status}"
+        rec.log(STATUS, rr.TextLog(f"{label or f'frame {index}'}: {status}"
                                    + (f" ({result.method})" if ok and getattr(result, "method", "")
                                       else ""),
                                    level="INFO" if ok else "WARN"))

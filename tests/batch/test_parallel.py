@@ -89,8 +89,9 @@ def parallel_csv(clips: list[Path], tmp_path_factory: pytest.TempPathFactory) ->
                              "--rrd", folder / "parallel.rrd")
     assert code == 0, output
     logged = rrd_frames(folder / "parallel.rrd")
-    # every frame logged by the parent (both clips on one timeline), without the image
-    assert sorted(logged["plots/focal_px"]) == sorted(2 * list(range(FRAMES)))
+    # every frame logged by the parent, the two clips one after the other on the timeline,
+    # without the image
+    assert logged["plots/focal_px"] == list(range(2 * FRAMES))
     assert "image" not in logged and len(logged["world/camera"]) == 2 * FRAMES
     return out
 
@@ -252,12 +253,13 @@ def test_images_of_a_folder_are_planned_in_chunks(tmp_path: Path) -> None:
     for name in ("a.png", "b.png", "c.png", "d.png", "e.png"):
         (tmp_path / name).write_bytes(b"")  # planning does not read them
     names = [str(tmp_path / n) for n in ("a.png", "b.png", "c.png", "d.png", "e.png")]
-    assert [c.sources for c in plan_chunks([str(tmp_path)])] == [tuple(names)]
-    plan = plan_chunks([str(tmp_path)], 2, {(names[0], 0), (names[1], 0), (names[3], 0)})
-    assert [(c.sources, c.skip, c.expected) for c in plan] == [
-        ((names[2],), frozenset(), 1), ((names[4],), frozenset(), 1)]
-    plan = plan_chunks([str(tmp_path)], 3, {(names[1], 0)})
-    assert [(c.sources, c.skip) for c in plan] == [(tuple(names[:3]), {(names[1], 0)}),
+    assert [(c.sources, c.indices) for c in plan_chunks([str(tmp_path)])] == [
+        (tuple(names), (0, 1, 2, 3, 4))]  # each image is the frame of its place in the folder
+    plan = plan_chunks([str(tmp_path)], 2, {(names[0], 0), (names[1], 1), (names[3], 3)})
+    assert [(c.sources, c.skip, c.expected, c.indices) for c in plan] == [
+        ((names[2],), frozenset(), 1, (2,)), ((names[4],), frozenset(), 1, (4,))]
+    plan = plan_chunks([str(tmp_path)], 3, {(names[1], 1)})
+    assert [(c.sources, c.skip) for c in plan] == [(tuple(names[:3]), {(names[1], 1)}),
                                                    (tuple(names[3:]), frozenset())]
 
 
