@@ -39,6 +39,24 @@ def l2_image_direction(camera: Camera) -> np.ndarray:
     return a / n if n > 1e-12 else np.array([0.0, 1.0])
 
 
+def predicted_reference(camera: Camera, off_plane: dict[str, Any],
+                        image_size: tuple[int, int]) -> tuple[str, np.ndarray, np.ndarray] | None:
+    """The court's off-plane point the camera sees nearest the image centre, with its predicted
+    image: ``(name, E, e)``, for Chen's construction where no off-plane point was measured
+    (None when the court has none in front of the camera)."""
+    if not off_plane:
+        return None
+    names = list(off_plane)
+    E = np.array([off_plane[n] for n in names], float).reshape(-1, 3)
+    e = camera.project(E)
+    ok = np.isfinite(e).all(axis=1) & (camera.to_camera(E)[:, 2] > 0)
+    if not ok.any():
+        return None
+    off_centre = np.linalg.norm(e - np.asarray(image_size, float) / 2, axis=1)
+    k = int(np.argmin(np.where(ok, off_centre, np.inf)))
+    return names[k], E[k], e[k]
+
+
 def chen_geometry(camera: Camera,
                   reference: tuple[Any, Any] | None = None) -> dict[str, np.ndarray]:
     """Chen's (2016) ground construction for ``camera``, in court metres ((2,) arrays).

@@ -10,24 +10,28 @@ recording").
 Timelines ``frame`` (sequence, always) and ``time`` (duration, when ``time_s`` is given); the
 entity paths are fixed by CONVENTIONS.md:
 
-``birdseye/...`` (2-D, court metres X/Y)
+``birdseye/...`` (2-D, court metres X/Y, shown mirrored in y: the far side at the top)
     ``court`` the court lines (static); per frame Chen's construction (see
-    :func:`.chen_geometry`): ``G_prime``, ``P0``, ``P1``, ``L2`` and, when an off-plane point was
-    used, ``Pe``, ``E_prime``, ``L3``; ``footprint`` the image outline on the ground.
+    :func:`.chen_geometry`): ``G_prime``, ``P0``, ``P1``, ``L2``, and ``Pe``, ``E_prime``,
+    ``L3`` from the measured off-plane point or, without one, the court's off-plane point
+    through the camera (labelled predicted, in another colour); ``footprint`` the image outline
+    on the ground.
 ``image`` (2-D, pixels)
-    the frame (JPEG), ``image/keypoints`` the keypoints found (reference points in another
-    colour), ``image/court`` the court and its objects drawn back with the camera.
+    the frame (JPEG, stored once), ``image/keypoints`` the keypoints found (reference points in
+    another colour), ``image/court`` the court and its objects drawn back with the camera,
+    through its lens, clipped to the frame.
 ``world/...`` (3-D, court metres, Z up)
     ``court``, ``objects`` and ``reference_points`` (static); ``camera`` the camera pose
-    (``Transform3D``) and ``camera/image`` its ``Pinhole`` (and the frame, to show it in the
-    frustum).
+    (``Transform3D``) and ``camera/image`` its ``Pinhole`` (the frame in the frustum too with
+    ``frustum_image``).
 ``plots/...``
-    ``focal_px``, ``pan_deg``, ``tilt_deg``, ``roll_deg``, ``reproj_rms_px`` (``Scalars``);
-    ``plots/std/...`` the standard deviations of a result that has them (``FrameResult.std``):
-    ``focal_px``, ``pan_deg``, ``tilt_deg``, ``roll_deg`` and the centre's ``cam_x``,
-    ``cam_y``, ``cam_z`` (m). CONVENTIONS.md does not list these; they are an addition.
+    ``focal_px``, ``pan_deg``, ``tilt_deg``, ``roll_deg``, ``cam_x``, ``cam_y``, ``cam_z``,
+    ``reproj_rms_px`` (``Scalars``), one plot per quantity; ``plots/<name>/low`` and ``/high``
+    its error band (the value -+ one standard deviation of ``FrameResult.std``), where the
+    result has one. CONVENTIONS.md does not list the position and the bands; they are
+    additions.
 ``status``
-    a text log line per frame (``ok``, ``no_fit``, ...).
+    a text log line per frame (its file and frame, ``ok``, ``no_fit``, ...).
 
 Per-frame entities that do not apply to a frame (no off-plane point, a failed frame) are cleared
 with ``rr.Clear`` so that the viewer does not keep showing a previous frame's values.
@@ -57,14 +61,14 @@ import rerun.blueprint as rrb
 
 from ..camera import Camera
 from ..courts.model import Court
-from ..solve.covariance import STD_NAMES
-from .construction import chen_geometry, ground_footprint, segment_through
+from .construction import chen_geometry, ground_footprint, predicted_reference, segment_through
 from .viewer import grpc_url, port_open, stop_process_group, wait_for_port
 
 if TYPE_CHECKING:  # a record is only read here
     from ..frames.result import FrameRecord
 
 # -- entity paths (CONVENTIONS.md: fixed) -----------------------------------------------------
+BIRDSEYE = "birdseye"
 BIRDSEYE_COURT = "birdseye/court"
 G_PRIME = "birdseye/G_prime"
 P0 = "birdseye/P0"
@@ -84,7 +88,15 @@ WORLD_REFERENCES = "world/reference_points"
 WORLD_CAMERA = "world/camera"
 WORLD_PINHOLE = "world/camera/image"
 PLOTS = "plots"
-PLOT_NAMES = ("focal_px", "pan_deg", "tilt_deg", "roll_deg", "reproj_rms_px")
+PLOT_NAMES = ("focal_px", "pan_deg", "tilt_deg", "roll_deg", "cam_x", "cam_y", "cam_z",
+              "reproj_rms_px")
+#: one plot per quantity: (title, series)
+PLOT_PANELS = (("focal length (px)", ("focal_px",)),
+               ("pan, tilt, roll (deg)", ("pan_deg", "tilt_deg", "roll_deg")),
+               ("position (m)", ("cam_x", "cam_y", "cam_z")),
+               ("reprojection error (px)", ("reproj_rms_px",)))
+#: a series' error band, the value -+ one std: ``plots/<name>/low`` and ``plots/<name>/high``
+BAND = ("low", "high")
 STATUS = "status"
 
 # -- colours (RGB) ----------------------------------------------------------------------------
@@ -102,10 +114,12 @@ PE_RGB = (0, 220, 255)
 E_PRIME_RGB = (255, 60, 220)
 L3_RGB = (0, 200, 255)
 FOOTPRINT_RGB = (80, 255, 120)
-
-#: projected court lines are cut where they leave this many image sizes around the image
-IMAGE_CLIP = 4.0
-
+#: Pe, E' and L3 predicted from the court's off-plane point (none was measured)
+PREDICTED_RGB = (150, 150, 200)
+#: the plots' series colours; an error band is its series' colour, fainter
+SERIES_RGB = {"focal_px": (230, 230, 230), "pan_deg": (255, 90, 90), "tilt_deg": (90, 220, 90),
+              "roll_deg": (90, 150, 255), "cam_x": (255, 90, 90), "cam_y": (90, 220, 90),
+              "cam_z": (90, 150, 255), "reproj_rms_px": (255, 200, 0)}
 
 def densified(polyline: np.ndarray, step_m: float) -> np.ndarray:
     """``polyline`` (K, 3) with points every ``step_m`` or less along each segment (a straight
@@ -135,40 +149,59 @@ def object_polylines(court: Court, step_m: float = 0.25) -> list[np.ndarray]:
     return [densified(p, step_m) for p in out]
 
 
+def clipped_to_image(uv: np.ndarray, image_size: tuple[int, int]) -> list[np.ndarray]:
+    """The pieces of polyline ``uv`` (K, 2) px inside the image, each segment cut at its border
+    (Liang-Barsky, all segments at once); points that are not finite (behind the camera,
+    beyond the lens' fold) break it."""
+    w, h = image_size
+    p, d = uv[:-1], uv[1:] - uv[:-1]
+    finite = np.isfinite(uv[:-1]).all(axis=1) & np.isfinite(uv[1:]).all(axis=1)
+    P = np.stack([-d[:, 0], d[:, 0], -d[:, 1], d[:, 1]], axis=1)
+    Q = np.stack([p[:, 0], w - p[:, 0], p[:, 1], h - p[:, 1]], axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = Q / P
+    t0 = np.max(np.where(P < 0, t, 0.0), axis=1, initial=0.0)
+    t1 = np.min(np.where(P > 0, t, 1.0), axis=1, initial=1.0)
+    visible = finite & ~((P == 0) & (Q < 0)).any(axis=1) & (t0 <= t1)
+    # a segment goes on with the piece before when both are in view and meet uncut
+    goes_on = np.zeros(len(p), bool)
+    goes_on[1:] = visible[1:] & visible[:-1] & (t0[1:] == 0) & (t1[:-1] == 1)
+    pieces = []
+    run = np.cumsum(visible & ~goes_on)
+    for seg in np.split(np.flatnonzero(visible), np.flatnonzero(np.diff(run[visible])) + 1):
+        if len(seg):
+            ends = p[seg] + t1[seg, None] * d[seg]
+            pieces.append(np.vstack([p[seg[0]] + t0[seg[0]] * d[seg[0]], ends]))
+    return [q for q in pieces if np.ptp(q, axis=0).max() > 0]
+
+
 def project_polylines(camera: Camera, polylines: list[np.ndarray],
                       image_size: tuple[int, int]) -> list[np.ndarray]:
-    """Polylines (K, 3) projected to pixels, split where they go behind the camera or far
-    (:data:`IMAGE_CLIP` image sizes) outside the image; pieces of fewer than 2 points dropped."""
-    w, h = image_size
-    lim = IMAGE_CLIP * max(w, h)
+    """Polylines (K, 3) projected to pixels and clipped to the image
+    (:func:`clipped_to_image`): what the frame shows of them."""
     out: list[np.ndarray] = []
     for poly in polylines:
-        uv = camera.project(poly)
-        ok = np.isfinite(uv).all(axis=1) & (np.abs(uv - [w / 2, h / 2]) < lim).all(axis=1)
-        start = None
-        for k in range(len(uv) + 1):
-            if k < len(uv) and ok[k]:
-                if start is None:
-                    start = k
-            elif start is not None:
-                if k - start >= 2:
-                    out.append(uv[start:k])
-                start = None
+        out.extend(clipped_to_image(camera.project(poly), image_size))
     return out
 
 
 def default_blueprint() -> rrb.Blueprint:
-    """Viewer layout: the image and the plots on the left, the bird's-eye and 3-D views on the
-    right."""
+    """Viewer layout, a dashboard: the image over one plot per quantity (with its error band)
+    on the left; the bird's-eye view (far side at the top, as the court diagram) and the 3-D
+    view on the right."""
+    plots = [rrb.TimeSeriesView(origin=PLOTS, name=title,
+                                contents=[f"{PLOTS}/{n}/**" for n in names])
+             for title, names in PLOT_PANELS]
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(
                 rrb.Spatial2DView(origin=IMAGE, name="image"),
-                rrb.TimeSeriesView(origin=PLOTS, name="plots"),
+                rrb.Grid(*plots),
                 row_shares=[3, 2],
             ),
             rrb.Vertical(
-                rrb.Spatial2DView(origin="birdseye", name="bird's-eye (court m)"),
+                rrb.Spatial2DView(origin="/", contents=[f"{BIRDSEYE}/**"],
+                                  name="bird's-eye (court m)"),
                 rrb.Spatial3DView(origin=WORLD, name="world"),
             ),
         ),
@@ -230,7 +263,7 @@ class Recording:
         web_port: int = 9090,
         keep_server: bool = False,
         jpeg_quality: int = 75,
-        frustum_image: bool = True,
+        frustum_image: bool = False,
         footprint_depth_m: float | None = None,
         line_step_m: float = 0.25,
         blueprint: bool = True,
@@ -348,6 +381,18 @@ class Recording:
     def _log_static(self) -> None:
         rec, court = self.rec, self.court
         rec.log(WORLD, rr.ViewCoordinates.RIGHT_HAND_Z_UP, static=True)
+        # the bird's-eye values are court metres; shown mirrored in y, rerun's 2-D y pointing
+        # down, so that the far side is at the top and the main camera at the bottom
+        rec.log(BIRDSEYE, rr.Transform3D(scale=[1.0, -1.0, 1.0]), static=True)
+        for name in PLOT_NAMES:
+            colour = SERIES_RGB[name]
+            rec.log(f"{PLOTS}/{name}", rr.SeriesLines(colors=colour, names=name, widths=2.0),
+                    static=True)
+            faint = tuple(int(0.45 * c) for c in colour)
+            for side in BAND:
+                rec.log(f"{PLOTS}/{name}/{side}",
+                        rr.SeriesLines(colors=faint, names=f"{name} {side}", widths=1.0),
+                        static=True)
         rec.log(BIRDSEYE_COURT, rr.LineStrips2D([p[:, :2] for p in self._court_polys],
                                                 colors=COURT_RGB,
                                                 radii=rr.components.Radius.ui_points(1.0)),
@@ -468,21 +513,28 @@ class Recording:
     def _log_construction(self, log: Any, camera: Camera,
                           refs: dict[str, tuple[float, float]],
                           image_size: tuple[int, int]) -> None:
-        """The bird's-eye view: Chen's construction and the image's footprint."""
+        """The bird's-eye view: Chen's construction and the image's footprint. Pe, E' and L3
+        come from the measured off-plane point, else from the court's one the camera sees
+        nearest the image centre, through the camera (labelled predicted, in
+        :data:`PREDICTED_RGB`)."""
         court = self.court
         ui = rr.components.Radius.ui_points
-        reference = None
-        for name, e in refs.items():
-            if name in court.keypoints:
-                reference = (court.keypoints[name], e)
-                break
+        reference = next(((court.keypoints[n], e) for n, e in refs.items()
+                          if n in court.keypoints), None)
+        predicted = reference is None
+        if predicted:
+            guess = predicted_reference(camera, court.off_plane_points, image_size)
+            reference = None if guess is None else guess[1:]
         geo = chen_geometry(camera, reference)
+        mark = " (predicted)" if predicted else ""
         for path, key, colour, label in ((G_PRIME, "G_prime", G_PRIME_RGB, "G'"),
                                          (P0, "P0", P0_RGB, "P0"), (P1, "P1", P1_RGB, "P1"),
                                          (PE, "Pe", PE_RGB, "Pe"),
                                          (E_PRIME, "E_prime", E_PRIME_RGB, "E'")):
             p = geo.get(key)
             if p is not None and np.isfinite(p).all():
+                if key in ("Pe", "E_prime"):
+                    colour, label = (PREDICTED_RGB if predicted else colour), label + mark
                 log(path, rr.Points2D([p], labels=[label], colors=colour,
                                       radii=self._point_radius))
         seg = segment_through([geo["G_prime"], geo["P1"], geo["P0"]])
@@ -491,7 +543,8 @@ class Recording:
         if reference is not None:
             seg = segment_through([geo["Pe"], geo["E_prime"], geo["G_prime"]])
             if seg is not None:
-                log(L3, rr.LineStrips2D([seg], labels=["L3"], colors=L3_RGB, radii=ui(1.5)))
+                log(L3, rr.LineStrips2D([seg], labels=["L3" + mark], radii=ui(1.5),
+                                        colors=PREDICTED_RGB if predicted else L3_RGB))
         depth = self.footprint_depth_m or (float(np.linalg.norm(camera.centre[:2]))
                                            + 2.0 * court.length)
         fp = ground_footprint(camera, image_size, depth)
@@ -520,17 +573,21 @@ class Recording:
             log(WORLD_PINHOLE, pinhole)
 
     def _log_plots(self, log: Any, camera: Camera, result: Any) -> None:
-        """The scalars over time: focal, angles, reprojection error and the error bars."""
+        """The scalars over time, one plot per quantity (:data:`PLOT_PANELS`): focal, angles,
+        position, reprojection error, each with its error band where the result has a
+        standard deviation for it (``FrameResult.std``)."""
         pan, tilt, roll = camera.angles_deg
         rms = getattr(result, "reproj_rms_px", None)
+        x, y, z = (float(v) for v in camera.centre)
         values = {"focal_px": camera.focal_px, "pan_deg": pan, "tilt_deg": tilt,
-                  "roll_deg": roll, "reproj_rms_px": rms}
+                  "roll_deg": roll, "cam_x": x, "cam_y": y, "cam_z": z, "reproj_rms_px": rms}
+        std = getattr(result, "std", None) or {}
         for name in PLOT_NAMES:
             v = values[name]
-            if v is not None and math.isfinite(v):
-                log(f"{PLOTS}/{name}", rr.Scalars(float(v)))
-        std = getattr(result, "std", None) or {}
-        for name in STD_NAMES:
-            v = std.get(name)
-            if v is not None and math.isfinite(v):
-                log(f"{PLOTS}/std/{name}", rr.Scalars(float(v)))
+            if v is None or not math.isfinite(v):
+                continue
+            log(f"{PLOTS}/{name}", rr.Scalars(float(v)))
+            sd = std.get(name)
+            if sd is not None and math.isfinite(sd):
+                for side, sign in zip(BAND, (-1.0, 1.0)):
+                    log(f"{PLOTS}/{name}/{side}", rr.Scalars(float(v) + sign * float(sd)))

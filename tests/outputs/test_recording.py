@@ -22,7 +22,7 @@ from fivepoint_sports.outputs.construction import (
     l2_image_direction,
     segment_through,
 )
-from fivepoint_sports.outputs.recording import Recording, object_polylines
+from fivepoint_sports.outputs.recording import Recording, clipped_to_image, object_polylines
 
 W, H = 320, 180
 REFERENCE = "right_near_goal_post_top"
@@ -216,11 +216,18 @@ def test_recording_entities_and_static_content(recorded):
         "world/court", "world/objects", "world/reference_points", "world/camera",
         "world/camera/image",
         "plots/focal_px", "plots/pan_deg", "plots/tilt_deg", "plots/roll_deg",
-        "plots/reproj_rms_px",
+        "plots/cam_x", "plots/cam_y", "plots/cam_z", "plots/reproj_rms_px",
     }
     assert expected <= set(rows)
     assert {"birdseye/court", "world/court", "world/objects", "world/reference_points"} <= static
-    assert not static & {"birdseye/G_prime", "image", "world/camera", "plots/focal_px"}
+    assert not static & {"birdseye/G_prime", "image", "world/camera"}
+    # the plots' styles are static, their values per frame
+    assert "plots/focal_px" in static and frames_with(rows["plots/focal_px"], "Scalars:scalars")
+    # the bird's-eye view is drawn mirrored in y (far side up); its values stay court metres
+    (flip,) = [r for r in rows["birdseye"] if "Transform3D:scale" in r]
+    assert flip["Transform3D:scale"] == [[1.0, -1.0, 1.0]]
+    # the image is stored once: not in the frustum too
+    assert not frames_with(rows["world/camera/image"], "EncodedImage:blob")
     assert {"frame", "time"} <= timelines
     court = load_court("soccer")
     strips = rows["birdseye/court"][0]["LineStrips2D:strips"]
@@ -258,10 +265,14 @@ def test_recording_values(recorded, scene):
     assert at_frame(rows["plots/tilt_deg"], 2, "Scalars:scalars")[0] == pytest.approx(tilt)
     assert at_frame(rows["plots/roll_deg"], 0, "Scalars:scalars")[0] == pytest.approx(roll)
     assert at_frame(rows["plots/reproj_rms_px"], 0, "Scalars:scalars") == [0.42]
-    # the error bars a result has
-    assert at_frame(rows["plots/std/focal_px"], 0, "Scalars:scalars") == [12.5]
-    assert at_frame(rows["plots/std/cam_z"], 0, "Scalars:scalars") == [0.3]
-    assert "plots/std/tilt_deg" not in rows
+    # the position, and the error bands a result has: the value -+ its std
+    assert at_frame(rows["plots/cam_z"], 0, "Scalars:scalars") == [cam.centre[2]]
+    for side, sign in (("low", -1), ("high", 1)):
+        assert at_frame(rows[f"plots/focal_px/{side}"], 0, "Scalars:scalars") == [
+            cam.focal_px + sign * 12.5]
+        assert at_frame(rows[f"plots/cam_z/{side}"], 0, "Scalars:scalars")[0] == \
+            pytest.approx(cam.centre[2] + sign * 0.3)
+    assert not frames_with(rows["plots/tilt_deg/low"], "Scalars:scalars")
     # the camera: Transform3D parent-from-child (camera -> world): translation C, matrix R^T
     # (rerun stores 3 x 3 matrices column-major)
     t = at_frame(rows["world/camera"], 0, "Transform3D:translation")
@@ -286,7 +297,7 @@ def test_recording_values(recorded, scene):
     assert inside.sum() > 50
 
 
-def test_recording_timelines_and_clears(recorded):
+def test_recording_timelines_and_clears(recorded, scene):
     _, (rows, _, _) = recorded
     frames = {r["frame"] for entity in rows.values() for r in entity if "frame" in r}
     assert frames == {0, 1, 2}
@@ -300,13 +311,23 @@ def test_recording_timelines_and_clears(recorded):
         assert frames_with(rows[entity], "Clear:is_recursive") == [1], entity
     assert at_frame(rows["world/camera"], 1, "Clear:is_recursive") == [False]
     assert at_frame(rows["world/camera/image"], 1, "Clear:is_recursive") == [False]
-    # ... and the homography-only frame has no off-plane construction (nor an rms)
-    for entity in ("birdseye/Pe", "birdseye/E_prime", "birdseye/L3"):
-        assert not [r for r in rows[entity] if r["frame"] == 2], entity
+    # ... and the homography-only frame has Pe, E' and L3 from the court's off-plane point
+    # through the camera, labelled predicted in their own colour (no rms)
+    court, cam, _, refs, _ = scene
+    measured = at_frame(rows["birdseye/Pe"], 0, "Points2D:colors")
+    for entity, label in (("birdseye/Pe", "Pe"), ("birdseye/E_prime", "E'"),
+                          ("birdseye/L3", "L3")):
+        kind = "Points2D" if entity != "birdseye/L3" else "LineStrips2D"
+        assert at_frame(rows[entity], 2, f"{kind}:labels") == [f"{label} (predicted)"]
+    assert at_frame(rows["birdseye/Pe"], 2, "Points2D:colors") != measured
+    (E_prime,) = at_frame(rows["birdseye/E_prime"], 2, "Points2D:positions")
+    in_view = {n: cam.project([p])[0] for n, p in court.off_plane_points.items()}
+    nearest = min(in_view, key=lambda n: np.linalg.norm(in_view[n] - [W / 2, H / 2]))
+    np.testing.assert_allclose(E_prime, court.off_plane_points[nearest][:2], atol=1e-4)
     assert frames_with(rows["birdseye/G_prime"], "Points2D:positions") == [0, 2]
     assert frames_with(rows["plots/reproj_rms_px"], "Scalars:scalars") == [0]
-    assert frames_with(rows["plots/std/pan_deg"], "Scalars:scalars") == [0]
-    assert frames_with(rows["plots/std/pan_deg"], "Clear:is_recursive") == [1]
+    assert frames_with(rows["plots/pan_deg/high"], "Scalars:scalars") == [0]
+    assert frames_with(rows["plots/pan_deg/high"], "Clear:is_recursive") == [1]
     assert frames_with(rows["plots/focal_px"], "Scalars:scalars") == [0, 2]
 
 
@@ -356,10 +377,28 @@ def test_the_court_is_drawn_back_through_the_lens(tmp_path, scene):
         a, b = uv[0], uv[-1]  # its farthest point from the chord: 0 for a straight strip
         if np.linalg.norm(b - a) > 1.0:  # not a closed ring
             bows.append(max(abs(_cross2(b - a, p - a)) / np.linalg.norm(b - a) for p in uv))
-        # each vertex is the lensed projection of a court point (stored as float32)
-        gap = np.linalg.norm(uv[:, None] - drawn[None], axis=2).min(axis=1)
-        assert gap.max() < 1e-3
+        # each vertex is the lensed projection of a court point (stored as float32), but
+        # where a line is cut at the frame's border
+        assert ((uv >= -1e-3) & (uv <= [W + 1e-3, H + 1e-3])).all()
+        gap = np.linalg.norm(uv[1:-1, None] - drawn[None], axis=2).min(axis=1)
+        assert gap.max(initial=0.0) < 1e-3
     assert max(bows) > 2.0  # px: the lens bends the long lines
+
+
+def test_lines_are_cut_at_the_frame_border():
+    size = (100, 50)
+    # across the frame, in and out twice, through a point behind the camera (NaN)
+    uv = np.array([[-50, 25], [50, 25], [150, 25], [150, 40], [60, 40], [np.nan, np.nan],
+                   [20, 45], [40, 45]], float)
+    pieces = clipped_to_image(uv, size)
+    assert len(pieces) == 3
+    np.testing.assert_allclose(pieces[0], [[0, 25], [50, 25], [100, 25]])
+    np.testing.assert_allclose(pieces[1], [[100, 40], [60, 40]])
+    np.testing.assert_allclose(pieces[2], [[20, 45], [40, 45]])
+    assert clipped_to_image(np.array([[-10.0, -10], [-5, 60]]), size) == []  # never in view
+    # a diagonal through a corner region is cut where it crosses the borders
+    (piece,) = clipped_to_image(np.array([[-10.0, 60], [110, -60]]), size)
+    np.testing.assert_allclose(piece, [[0, 50], [50, 0]])
 
 
 def _free_port() -> int:
