@@ -13,6 +13,8 @@ from .. import __version__
 from .calibrate import calibrate
 from .common import err_console
 from .courts import courts
+from .export import export
+from .project import project
 from .render import render
 from .simulate import simulate
 from .solve import solve
@@ -66,7 +68,7 @@ def _show_warning(message: Warning | str, category: type[Warning], filename: str
         err_console.print(f"[yellow]warning: {escape(str(message))}[/]", highlight=False)
 
 
-for command in (solve, calibrate, courts, render, simulate):
+for command in (solve, calibrate, courts, render, simulate, project, export):
     app.command()(command)
 
 
