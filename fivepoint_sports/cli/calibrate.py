@@ -19,6 +19,7 @@ from ..batch.sources import MAX_PIXELS, expand_inputs
 from ..courts.loader import load_court
 from ..courts.model import Court
 from ..errors import CourtFileError
+from ..media import is_video
 from ..outputs.camera_csv import (
     CsvSink,
     DamagedCsvError,
@@ -42,6 +43,9 @@ RrdPath = Annotated[Path | None, typer.Option(
     "--rrd", help="Rerun recording of every frame: the bird's-eye view, the image, the 3-D "
                   "camera, plots. In a parallel run the frames are logged by this process as "
                   "their chunks finish, in order, without the image.", dir_okay=False)]
+OverlayPath = Annotated[Path | None, typer.Option(
+    "--overlay", help="An .mp4 of the frames with the court drawn through each camera and the "
+                      "status in a corner (a serial run's frames).", dir_okay=False)]
 Resume = Annotated[bool, typer.Option(
     help="Continue an interrupted run: keep the CSV's rows and calibrate only the frames "
          "missing (and the inputs that were missing or unreadable: their new rows follow the "
@@ -87,6 +91,7 @@ def calibrate(
     court: Annotated[str, typer.Option(help="Court name or YAML path.")],
     csv_path: CsvPath,
     rrd: RrdPath = None,
+    overlay: OverlayPath = None,
     resume: Resume = False,
     repair: Repair = False,
     overwrite: Overwrite = False,
@@ -117,13 +122,15 @@ def calibrate(
     except (CourtFileError, ValueError) as exc:
         raise fail(str(exc)) from None
     check_output(csv_path, "--csv")
-    check_output(rrd, "--rrd")
+    for path, option in ((rrd, "--rrd"), (overlay, "--overlay")):
+        check_output(path, option)
     inputs = expand_inputs(inputs)  # folders listed once (plan_chunks keeps files as they are)
-    check_not_an_input([("--csv", csv_path), ("--rrd", rrd)], inputs)
+    check_not_an_input([("--csv", csv_path), ("--rrd", rrd), ("--overlay", overlay)], inputs)
+    parallel = scheduler is not None or workers != 1
+    _check_overlay(overlay, parallel)
     _check_existing_csv(csv_path, resume, repair, overwrite)
     done, starts = _resumed(csv_path, repair) if resume else (frozenset(), None)
     _make_debug_dir(debug_dir, inputs)
-    parallel = scheduler is not None or workers != 1
     if parallel and chunk_frames is None:
         chunk_frames = DEFAULT_CHUNK_FRAMES
     # tracked, a shot cut off is replayed from its start: the rows of an uninterrupted run
@@ -139,7 +146,7 @@ def calibrate(
             if runner is not None:
                 stack.enter_context(runner)
             sinks = _open_sinks(stack, csv_path, resume, rrd, court_model, spawn, serve,
-                                debug_dir)
+                                debug_dir, overlay and (overlay, _overlay_fps(inputs, fps)))
             sinks.append(stack.enter_context(progress))
             failed_chunks = run_batch(chunks, court_model, sinks, options=options,
                                       runner=runner, on_failure=progress.chunk_failed)
@@ -247,10 +254,38 @@ def _runner(workers: int, scheduler: str | None, n_chunks: int) -> Any:
     return runner
 
 
+def _check_overlay(overlay: Path | None, parallel: bool) -> None:
+    """An overlay is an .mp4 drawn from the frames this process reads (a parallel run's stay
+    with its workers)."""
+    if overlay is None:
+        return
+    if overlay.suffix.lower() != ".mp4":
+        raise fail(f"--overlay: {str(overlay)!r} must be an .mp4 file")
+    if parallel:
+        raise fail("--overlay draws the frames this process reads: run without --workers "
+                   "and --scheduler")
+
+
+def _overlay_fps(inputs: list[str], fps: float | None) -> float:
+    """The overlay's frame rate: the first video's, else --fps, else 25."""
+    import cv2
+
+    for path in inputs:
+        if is_video(path):
+            cap = cv2.VideoCapture(path)
+            rate = cap.get(cv2.CAP_PROP_FPS) if cap.isOpened() else 0.0
+            cap.release()
+            if rate and rate > 0:
+                return float(rate)
+    return fps or 25.0
+
+
 def _open_sinks(stack: ExitStack, csv_path: Path, resume: bool, rrd: Path | None, court: Court,
-                spawn: bool, serve: bool, debug_dir: Path | None) -> list[FrameSink]:
+                spawn: bool, serve: bool, debug_dir: Path | None,
+                overlay: tuple[Path, float] | None = None) -> list[FrameSink]:
     """The run's outputs, entered on ``stack``: the CSV first (its errors are the likelier, and
-    leave no recording behind), the recording, the debug sheets."""
+    leave no recording behind), the recording, the debug sheets, the overlay video (path and
+    frame rate)."""
     try:
         csv_sink = stack.enter_context(CsvSink(csv_path, append=resume))
     except (OSError, ValueError) as exc:  # ValueError: changed since --resume read it
@@ -271,6 +306,10 @@ def _open_sinks(stack: ExitStack, csv_path: Path, resume: bool, rrd: Path | None
         from ..outputs.debug_sheet import DebugSheets
 
         sinks.append(DebugSheets(debug_dir))
+    if overlay:
+        from ..outputs.overlay import OverlayVideo
+
+        sinks.append(stack.enter_context(OverlayVideo(overlay[0], court, overlay[1])))
     return sinks
 
 

@@ -9,35 +9,15 @@ from pathlib import Path
 import cv2
 import numpy as np
 
-from ..camera import Camera, resized_points
+from ..camera import resized_points
 from ..courts.model import Court
 from ..detect.pixels import BRIGHT_LINES, DARK_LINES
 from ..frames.result import FrameRecord, FrameResult
 from ..frames.working_size import to_working_size
 from ..media import is_video
+from .drawn_court import draw_court
 
 FAMILY_COLOURS = ((0, 0, 255), (255, 128, 0), (0, 220, 255))  # BGR: red, blue, yellow
-
-
-def draw_court(image: np.ndarray, camera: Camera, court: Court, colour: tuple = (0, 255, 0),
-               thickness: int = 1, step: float = 0.25) -> np.ndarray:
-    """The court's lines and reference objects drawn back with ``camera`` (in place; returned)."""
-    h, w = image.shape[:2]
-    polys = court.polylines(step)
-    for obj in court.objects:
-        for base, top, _ in obj.cylinders:
-            polys.append(np.linspace(base, top, 20))
-        for quad in obj.quads:
-            q = np.asarray(quad, float)
-            polys.append(np.vstack([np.linspace(q[i], q[(i + 1) % 4], 20) for i in range(4)]))
-    for poly in polys:
-        uv = camera.project(poly)
-        ok = np.isfinite(uv).all(axis=1) & (np.abs(uv) < 4 * max(h, w)).all(axis=1)
-        for a, b, oa, ob in zip(uv[:-1], uv[1:], ok[:-1], ok[1:]):
-            if oa and ob:
-                cv2.line(image, (int(round(a[0])), int(round(a[1]))),
-                         (int(round(b[0])), int(round(b[1]))), colour, thickness, cv2.LINE_AA)
-    return image
 
 
 def draw_points(image: np.ndarray, points: dict[str, tuple[float, float]], colour: tuple,

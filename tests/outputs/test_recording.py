@@ -22,7 +22,8 @@ from fivepoint_sports.outputs.construction import (
     l2_image_direction,
     segment_through,
 )
-from fivepoint_sports.outputs.recording import Recording, clipped_to_image, object_polylines
+from fivepoint_sports.outputs.drawn_court import clipped_to_image, object_polylines
+from fivepoint_sports.outputs.recording import Recording
 
 W, H = 320, 180
 REFERENCE = "right_near_goal_post_top"
