@@ -13,8 +13,8 @@ The public API, flat (``from fivepoint_sports import ...``):
   :class:`Recording` (rerun);
 - synthetic broadcasts with their truth: :func:`render_clip`, :func:`render_frame`.
 
-The names from images on are imported when first used (OpenCV, rerun and the renderer are not
-loaded by ``import fivepoint_sports``).
+All but the camera and the courts are imported when first used (SciPy, OpenCV, rerun and the
+renderer are not loaded by ``import fivepoint_sports``: the command line starts fast).
 """
 
 from __future__ import annotations
@@ -28,11 +28,11 @@ from .camera import Camera, angles_from_rotation, rotation_from_angles
 from .courts.loader import list_courts, load_court
 from .courts.model import Court
 from .errors import CourtFileError, DegenerateConfigurationError
-from .solve.five_point import CameraBatch, solve_five_point, solve_five_point_batch
-from .solve.from_points import CalibrationResult, calibrate_points
-from .solve.refine import refine
 
 if TYPE_CHECKING:
+    from .solve.five_point import CameraBatch, solve_five_point, solve_five_point_batch
+    from .solve.from_points import CalibrationResult, calibrate_points
+    from .solve.refine import refine
     from .batch.run import calibrate_inputs, iter_cameras
     from .frames.cold import calibrate_image
     from .frames.result import FrameRecord, FrameResult
@@ -49,6 +49,12 @@ except PackageNotFoundError:  # run from a checkout that is not installed
 
 #: the public names imported on first use, and their modules
 _LAZY = {
+    "CameraBatch": "solve.five_point",
+    "solve_five_point": "solve.five_point",
+    "solve_five_point_batch": "solve.five_point",
+    "CalibrationResult": "solve.from_points",
+    "calibrate_points": "solve.from_points",
+    "refine": "solve.refine",
     "calibrate_image": "frames.cold",
     "FrameResult": "frames.result",
     "FrameRecord": "frames.result",

@@ -22,9 +22,9 @@ def test_every_public_name_is_importable_from_the_top() -> None:
     )
 
 
-def test_importing_the_package_loads_no_detector_viewer_or_renderer() -> None:
+def test_importing_the_package_loads_no_solver_detector_viewer_or_renderer() -> None:
     code = ("import sys, fivepoint_sports as fp; "
-            "print(sorted(m for m in ('cv2', 'rerun', 'fivepoint_sports.synth.renderer', "
+            "print(sorted(m for m in ('cv2', 'rerun', 'scipy', 'fivepoint_sports.synth.renderer', "
             "'fivepoint_sports.frames.cold') if m in sys.modules)); "
             "fp.calibrate_image; print('fivepoint_sports.frames.cold' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
