@@ -30,15 +30,15 @@ from .courts.model import Court
 from .errors import CourtFileError, DegenerateConfigurationError
 
 if TYPE_CHECKING:
-    from .solve.five_point import CameraBatch, solve_five_point, solve_five_point_batch
-    from .solve.from_points import CalibrationResult, calibrate_points
-    from .solve.refine import refine
     from .batch.run import calibrate_inputs, iter_cameras
     from .frames.cold import calibrate_image
     from .frames.result import FrameRecord, FrameResult
     from .frames.tracking import Tracker
     from .outputs.camera_csv import CameraCsvWriter, camera_from_row, read_camera_csv
     from .outputs.recording import Recording
+    from .solve.five_point import CameraBatch, solve_five_point, solve_five_point_batch
+    from .solve.from_points import CalibrationResult, calibrate_points
+    from .solve.refine import refine
     from .synth.clip import render_clip
     from .synth.renderer import render_frame
 

@@ -11,7 +11,7 @@ from rich.markup import escape
 
 from .. import __version__
 from .calibrate import calibrate
-from .common import err_console
+from .common import HelpCommand, err_console
 from .courts import courts
 from .export import export
 from .project import project
@@ -19,11 +19,13 @@ from .render import render
 from .simulate import simulate
 from .solve import solve
 
+# rich_markup_mode=None: click's plain help, two columns that read well at 80 (rich's boxed
+# table squeezes the help into a narrow column); usage errors are click's plain ones too
 app = typer.Typer(
-    help="Sports-broadcast camera calibration from court points (Chen 2016).",
     no_args_is_help=True,
     add_completion=False,
     pretty_exceptions_enable=False,
+    rich_markup_mode=None,
 )
 
 
@@ -38,7 +40,15 @@ def options(
     version: Annotated[bool, typer.Option("--version", callback=_print_version, is_eager=True,
                                           help="Print the version and exit.")] = False,
 ) -> None:
-    """Sports-broadcast camera calibration from court points (Chen 2016)."""
+    """Sports-broadcast camera calibration from court points (Chen 2016).
+
+    Run `fivepoint COMMAND --help` for a command's options; README.md has the details.
+
+    \b
+    Example:
+      fivepoint courts
+      fivepoint calibrate match.mp4 --court soccer --csv cameras.csv
+    """
     quiet_libraries()
 
 
@@ -69,7 +79,7 @@ def _show_warning(message: Warning | str, category: type[Warning], filename: str
 
 
 for command in (solve, calibrate, courts, render, simulate, project, export):
-    app.command()(command)
+    app.command(cls=HelpCommand)(command)
 
 
 def main() -> None:  # pragma: no cover

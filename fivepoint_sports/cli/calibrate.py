@@ -27,7 +27,16 @@ from ..outputs.camera_csv import (
     repair_camera_csv,
     shot_starts,
 )
-from .common import check_not_an_input, check_output, console, err_console, fail, pixel_pair
+from .common import (
+    COURT_METAVAR,
+    COURT_NAMES,
+    check_not_an_input,
+    check_output,
+    console,
+    err_console,
+    fail,
+    pixel_pair,
+)
 
 if TYPE_CHECKING:  # the run loop and what it writes are imported when a run starts
     import numpy as np
@@ -35,60 +44,53 @@ if TYPE_CHECKING:  # the run loop and what it writes are imported when a run sta
     from ..batch.run import FrameSink
     from ..frames.result import FrameRecord
 
-# the options of ``calibrate`` whose help takes more than a line
-Inputs = Annotated[list[str], typer.Argument(help="Images, folders of images, globs or videos.")]
-CsvPath = Annotated[Path, typer.Option("--csv", help="Camera per frame (CONVENTIONS.md columns).",
-                                       dir_okay=False)]
+# the options of ``calibrate``: a line of help each, the details in README.md
+Inputs = Annotated[list[str], typer.Argument(
+    help="Images, folders of images, globs or videos.", metavar="INPUT", show_default=False)]
+CourtName = Annotated[str, typer.Option(
+    "--court", help=f"Court: {COURT_NAMES} or a court YAML path.", metavar=COURT_METAVAR,
+    show_default=False)]
+CsvPath = Annotated[Path, typer.Option(
+    "--csv", help="The camera of every frame (CONVENTIONS.md columns).", dir_okay=False,
+    metavar="FILE.csv", show_default=False)]
 RrdPath = Annotated[Path | None, typer.Option(
-    "--rrd", help="Rerun recording of every frame: the bird's-eye view, the image, the 3-D "
-                  "camera, plots. In a parallel run the frames are logged by this process as "
-                  "their chunks finish, in order, without the image.", dir_okay=False)]
+    "--rrd", help="A rerun recording (in a parallel run, no images).",
+    dir_okay=False, metavar="FILE.rrd")]
 OverlayPath = Annotated[Path | None, typer.Option(
-    "--overlay", help="An .mp4 of the frames with the court drawn through each camera and the "
-                      "status in a corner (a serial run's frames).", dir_okay=False)]
+    "--overlay", help="An .mp4: the frames with the court drawn (serial).",
+    dir_okay=False, metavar="FILE.mp4")]
 Resume = Annotated[bool, typer.Option(
-    help="Continue an interrupted run: keep the CSV's rows and calibrate only the frames "
-         "missing (and the inputs that were missing or unreadable: their new rows follow the "
-         "old).")]
+    "--resume", help="Go on with an interrupted run: the missing frames.")]
 Repair = Annotated[bool, typer.Option(
-    help="With --resume, a CSV with damaged rows (an unterminated quote, a row of other "
-         "fields) keeps its whole rows, a copy of it as it was beside it.")]
-Overwrite = Annotated[bool, typer.Option(
-    help="Replace an existing --csv (without it, or --resume, a run refuses one that holds "
-         "anything: its rows are kept).")]
-Track = Annotated[bool, typer.Option(help="Track from frame to frame within a clip (cold "
-                                          "detection after cuts).")]
-Lens = Annotated[bool, typer.Option(help="Fit the lens' radial distortion (k1) to the court's "
-                                         "lines; --no-lens: pinhole cameras.")]
-FixedPosition = Annotated[bool, typer.Option(help="Within a shot, fix the camera's position "
-                                                  "once its frames agree on it.")]
+    "--repair", help="With --resume: keep a damaged CSV's whole rows.")]
+Overwrite = Annotated[bool, typer.Option("--overwrite", help="Replace an existing --csv.")]
+Track = Annotated[bool, typer.Option(help="Track within a clip (cold detection after cuts).")]
+Lens = Annotated[bool, typer.Option(help="Fit the lens' distortion (k1); --no-lens: pinhole.")]
+FixedPosition = Annotated[bool, typer.Option(
+    help="Fix a shot's camera position once its frames agree.")]
 MaxPixels = Annotated[int, typer.Option(
-    min=1, help="Frames of more pixels than this are not decoded: their row says `too_large` "
-                "and the batch goes on (default 100 million; 8K is 33 million).")]
+    min=1, help="Skip larger frames undecoded (status too_large).", metavar="N")]
 Fps = Annotated[float | None, typer.Option(
-    min=1e-3, max=1000.0, help="Frame rate of folders and globs of frames: each image's "
-                               "time_s is its frame / FPS (default: no time).")]
+    min=1e-3, max=1000.0, help="Frame rate of stills: time_s = frame / FPS.", metavar="FPS")]
 DebugDir = Annotated[Path | None, typer.Option(
-    help="Write a picture per frame showing the line pixels, lines, fitted court and points "
-         "(every frame cold).", file_okay=False)]
-PrincipalPoint = Annotated[str | None, typer.Option(help="cx,cy in pixels (default: the image "
-                                                         "centre).")]
-Workers = Annotated[int, typer.Option(min=0, help="Local processes calibrating clips and "
-                                                  "chunks of clips at once; 1: in this process; "
-                                                  "0: one per CPU core.")]
+    help="Write a debug sheet per frame (every frame cold).", file_okay=False, metavar="DIR")]
+PrincipalPoint = Annotated[str | None, typer.Option(
+    help="Principal point in pixels (default: image centre).", metavar="CX,CY")]
+Workers = Annotated[int, typer.Option(
+    min=0, help="Processes at once (1: this one, 0: one per core).", metavar="N")]
 ChunkFrames = Annotated[int | None, typer.Option(
-    min=0, help="Frames (or images of a folder) per parallel task, default 500; 0: whole "
-                "clips. Tracking starts cold at each chunk. Given to a serial run, it chunks the "
-                "same way (and gives the same rows as a parallel run).")]
+    min=0, help="Frames per parallel task (default 500; 0: whole clips).", metavar="N")]
 Scheduler = Annotated[str | None, typer.Option(
-    help="tcp://HOST:PORT of a Dask distributed scheduler: run the chunks on its cluster "
-         "instead of --workers (needs the distributed package, the `dask` extra; the workers "
-         "must read the inputs at the same absolute paths).")]
+    help="Run on the Dask cluster of tcp://HOST:PORT.", metavar="URL")]
+Spawn = Annotated[bool, typer.Option(
+    "--spawn", help="Open a rerun viewer, where one is available.")]
+Serve = Annotated[bool, typer.Option("--serve", help="Serve the rerun web viewer on localhost.")]
+Quiet = Annotated[bool, typer.Option("--quiet", help="No progress bar or summary.")]
 
 
 def calibrate(
     inputs: Inputs,
-    court: Annotated[str, typer.Option(help="Court name or YAML path.")],
+    court: CourtName,
     csv_path: CsvPath,
     rrd: RrdPath = None,
     overlay: OverlayPath = None,
@@ -105,13 +107,21 @@ def calibrate(
     workers: Workers = 1,
     chunk_frames: ChunkFrames = None,
     scheduler: Scheduler = None,
-    spawn: Annotated[bool, typer.Option(help="Open a rerun viewer, where one is available.")
-                     ] = False,
-    serve: Annotated[bool, typer.Option(help="Serve the rerun web viewer on localhost.")
-                     ] = False,
-    quiet: Annotated[bool, typer.Option(help="No progress or summary.")] = False,
+    spawn: Spawn = False,
+    serve: Serve = False,
+    quiet: Quiet = False,
 ) -> None:
-    """Calibrate every frame automatically: one CSV row per frame, written as it is done."""
+    """Calibrate every frame of videos and images automatically.
+
+    One CSV row per frame, written as it is done: the camera, or a status that says why
+    there is none. A clip is tracked from frame to frame; an interrupted run goes on with
+    --resume; --workers or --scheduler run it in parallel.
+
+    \b
+    Example:
+      fivepoint calibrate match.mp4 --court soccer --csv cameras.csv \\
+          --rrd cameras.rrd
+    """
     from ..batch.parallel import ParallelError
     from ..batch.run import RunOptions, run_batch
 
@@ -156,6 +166,13 @@ def calibrate(
         raise typer.Exit(143 if isinstance(exc, _Terminated) else 130) from None
     except (ParallelError, OSError) as exc:  # a disk full, a folder gone: the rows stay
         raise fail(f"{exc}; every frame done is in {csv_path} (--resume goes on)") from None
+    _report(progress, failed_chunks, csv_path, rrd, quiet)
+
+
+def _report(progress: _Progress, failed_chunks: int, csv_path: Path, rrd: Path | None,
+            quiet: bool) -> None:
+    """The end of a run: its summary (unless ``quiet``), the chunks that failed, and exit 1
+    where an input or a chunk gave no camera rows."""
     if not quiet:
         counts = progress.summary()
         console.print(f"{sum(progress.counts.values())} frames -> {csv_path}"

@@ -1,13 +1,23 @@
-"""What every command shares: the consoles, user-facing errors, output checks."""
+"""What every command shares: the consoles, user-facing errors, output checks, the help's
+layout and the court names it lists."""
 
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import typer
 from rich.console import Console
 from rich.markup import escape
+from typer.core import TyperCommand
+
+from ..courts.loader import list_courts
+
+#: the bundled courts, for the help of every option or argument that takes a court
+COURT_NAMES = ", ".join(list_courts())
+#: the metavar of a court: a bundled name or a court YAML file
+COURT_METAVAR = "NAME|YAML"
 
 # no emoji codes: a file named clip:fire:.jpg is printed as it is
 console = Console(emoji=False)
@@ -63,3 +73,30 @@ def pixel_pair(text: str, option: str) -> np.ndarray:
     if values.shape != (2,) or not np.isfinite(values).all():
         raise ValueError(f"{option} must be two numbers in pixels, like 640,360; got {text!r}")
     return values
+
+
+#: the widest option (or argument) column of a help: a wider one gets a line of its own
+HELP_COLUMN = 24
+
+
+class HelpCommand(TyperCommand):
+    """A command whose help fits 80 columns: the option column only as wide as its options
+    (up to :data:`HELP_COLUMN`; a wider one, ``--fixed-position / --no-fixed-position``, takes
+    a line of its own), and an argument shown by its metavar alone (typer adds its type,
+    ``<path>``, which the metavar already says)."""
+
+    def format_options(self, ctx: Any, formatter: Any) -> None:
+        sections: dict[str, list[tuple[str, str]]] = {"argument": [], "option": []}
+        for param in self.get_params(ctx):
+            row = param.get_help_record(ctx)
+            if row is None or param.param_type_name not in sections:
+                continue
+            if param.param_type_name == "argument" and param.metavar:
+                row = (param.metavar + ("..." if param.nargs != 1 else ""), row[1])
+            sections[param.param_type_name].append(row)
+        for title, rows in (("Arguments", sections["argument"]), ("Options", sections["option"])):
+            if rows:
+                column = max((len(name) for name, _ in rows if len(name) <= HELP_COLUMN),
+                             default=HELP_COLUMN)
+                with formatter.section(title):
+                    formatter.write_dl(rows, col_max=column)

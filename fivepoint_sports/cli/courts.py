@@ -13,7 +13,7 @@ from ..courts.model import Court
 from ..errors import CourtFileError
 from ..media import IMAGE_SUFFIXES
 from ..outputs.court_diagram import draw_birdseye
-from .common import check_output, console, fail
+from .common import COURT_METAVAR, COURT_NAMES, check_output, console, fail
 
 
 def court_table(court: Court) -> Table:
@@ -38,12 +38,24 @@ def court_table(court: Court) -> Table:
 
 
 def courts(
-    name: Annotated[str | None, typer.Argument(help="Court name or YAML path; omit to list.")]
-    = None,
-    image: Annotated[Path | None, typer.Option(help="Draw a labelled bird's-eye diagram (PNG).",
-                                               dir_okay=False)] = None,
+    name: Annotated[str | None, typer.Argument(
+        help=f"Court: {COURT_NAMES} or a court YAML path; omit to list.",
+        metavar=COURT_METAVAR,
+        show_default=False)] = None,
+    image: Annotated[Path | None, typer.Option(
+        help="Draw a labelled bird's-eye diagram to this image.", dir_okay=False,
+        metavar="FILE.png")] = None,
 ) -> None:
-    """List the court models, or print one court's keypoints and reference points."""
+    """List the court models, or show one court's named points.
+
+    With a court, prints its ground keypoints and its reference points above the ground
+    (post tops, net corners, ...) with their x, y, z in metres.
+
+    \b
+    Example:
+      fivepoint courts
+      fivepoint courts tennis --image tennis.png
+    """
     if image is not None and name is None:
         raise fail("--image needs a court NAME")
     check_output(image, "--image", tuple(sorted(IMAGE_SUFFIXES)))

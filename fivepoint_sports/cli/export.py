@@ -17,19 +17,22 @@ def export(
         help="The camera CSV `fivepoint calibrate --csv` wrote.", metavar="CAMERAS.csv",
         show_default=False)],
     fmt: Annotated[str, typer.Option(
-        "--format", help="opencv (a FileStorage YAML per frame), colmap (a text model: "
-                         "cameras.txt, images.txt, points3D.txt) or soccernet (a camera JSON "
-                         "per frame, SoccerNet's pitch frame and angles).",
+        "--format", help="opencv: a YAML per frame; colmap: a text model; soccernet: a "
+                         "JSON per frame.",
         metavar="opencv|colmap|soccernet", show_default=False)],
     out: Annotated[Path, typer.Option(
-        help="The folder to write into (created if needed; files of the same names are "
-             "replaced).", metavar="DIR", show_default=False)],
+        help="The folder to write into (created if needed).", metavar="DIR",
+        show_default=False)],
 ) -> None:
-    """Export each ok frame's camera for another tool; rows without one are skipped.
+    """Export each ok frame's camera for another tool.
 
-    Files are named <source stem>_<frame:06d>.yml (.json); COLMAP names a still by its file.
+    Rows without an ok camera are skipped. A frame's file is <stem>_<frame:06d>.yml
+    (.json), <stem> its source's, and replaces one of that name; COLMAP names a still
+    by its file.
 
-    Example: fivepoint export cameras.csv --format colmap --out sparse/0
+    \b
+    Example:
+      fivepoint export cameras.csv --format colmap --out sparse/0
     """
     if fmt not in FORMATS:
         raise fail(f"--format: unknown format {fmt!r}; use one of {', '.join(FORMATS)}")

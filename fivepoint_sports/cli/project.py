@@ -18,23 +18,23 @@ def project(
         help="The camera CSV `fivepoint calibrate --csv` wrote.", metavar="CAMERAS.csv",
         show_default=False)],
     points: Annotated[Path, typer.Argument(
-        help="A CSV of points: frame, u, v (pixels) per row, or frame, x_m, y_m [, z_m] "
-             "(metres) with --to-image; a source column where CAMERAS.csv has several "
-             "inputs; other columns are kept.", metavar="POINTS.csv",
-        show_default=False)],
+        help="Points: frame, u, v (frame, x_m, y_m[, z_m] with --to-image).",
+        metavar="POINTS.csv", show_default=False)],
     out: Annotated[Path, typer.Option(
-        help="The CSV to write (replaced if it exists): POINTS.csv's columns, then x_m, y_m, "
-             "std_x_m, std_y_m, status (u, v, status with --to-image).", dir_okay=False,
+        help="The CSV to write (replaced if it exists).", dir_okay=False,
         metavar="OUT.csv", show_default=False)],
     to_image: Annotated[bool, typer.Option(
         "--to-image", help="Court metres to pixels (through the lens) instead.")] = False,
 ) -> None:
-    """Map points through each frame's camera: pixels to court metres on the ground.
+    """Map points through each frame's camera: pixels to court metres.
 
-    status: ok, no_camera (no ok camera for the frame), behind (the ray misses the ground).
-    std_x_m, std_y_m: error bars from the camera's std columns (taken as independent).
+    Each row of POINTS.csv (its other columns kept) gains x_m, y_m on the ground,
+    error bars std_x_m, std_y_m and a status: ok, no_camera (no ok camera for the
+    frame) or behind (the ray misses the ground). --to-image adds u, v instead.
 
-    Example: fivepoint project cameras.csv feet.csv --out feet_on_pitch.csv
+    \b
+    Example:
+      fivepoint project cameras.csv feet.csv --out feet_on_pitch.csv
     """
     for path, name in ((cameras, "CAMERAS.csv"), (points, "POINTS.csv")):
         if not path.exists():

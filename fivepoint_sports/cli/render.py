@@ -8,7 +8,7 @@ from typing import Annotated
 import typer
 
 from ..errors import CourtFileError
-from .common import console, fail
+from .common import COURT_METAVAR, COURT_NAMES, console, fail
 
 
 def _size(text: str) -> tuple[int, int]:
@@ -20,23 +20,35 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def render(
-    sport: Annotated[str, typer.Argument(help="Court name or YAML path.")],
-    out: Annotated[Path, typer.Option(help="The clip to write (.mp4); the truth goes beside it.",
-                                      dir_okay=False)],
-    frames: Annotated[int, typer.Option(help="Number of frames.")] = 100,
-    seed: Annotated[int, typer.Option(help="Random seed: same seed, same clip.")] = 0,
-    size: Annotated[str, typer.Option(help="WIDTHxHEIGHT in pixels.")] = "1280x720",
-    surface: Annotated[str | None, typer.Option(help="One of the court's surfaces (e.g. clay)."
-                                                )] = None,
+    sport: Annotated[str, typer.Argument(
+        help=f"Court: {COURT_NAMES} or a court YAML path.", metavar=COURT_METAVAR,
+        show_default=False)],
+    out: Annotated[Path, typer.Option(
+        help="The clip to write; the truth goes beside it.", dir_okay=False,
+        metavar="FILE.mp4", show_default=False)],
+    frames: Annotated[int, typer.Option(help="Number of frames.", metavar="N")] = 100,
+    seed: Annotated[int, typer.Option(help="Random seed: same seed, same clip.",
+                                      metavar="N")] = 0,
+    size: Annotated[str, typer.Option(help="Frame size in pixels.", metavar="WxH")
+                    ] = "1280x720",
+    surface: Annotated[str | None, typer.Option(
+        help="One of the court's surfaces (e.g. tennis' clay).", metavar="NAME")] = None,
     hard_floor: Annotated[bool, typer.Option(
-        help="Paint an indoor floor's hard cases: two tones of wood, a saturated band, a logo "
-             "across the centre line, another sport's lines, the lights mirrored in the "
-             "floor.")] = False,
+        "--hard-floor", help="Paint an indoor floor's hard cases (two woods, a logo...).")
+    ] = False,
     lens: Annotated[float, typer.Option(
-        help="A zoom lens' pincushion, px^-2 at a 1280 px frame (real broadcasts read about "
-             "7e-8; the truth CSV's k1, k2 give each frame's); 0: a pinhole.")] = 0.0,
+        help="A zoom lens' pincushion, px^-2 at 1280 px wide (real: ~7e-8); 0: pinhole.",
+        metavar="K")] = 0.0,
 ) -> None:
-    """Render a broadcast-like clip with the ground truth of every frame."""
+    """Render a broadcast-like clip with the truth of every frame.
+
+    The truth goes beside the clip: <stem>_truth.csv has each frame's camera,
+    <stem>_truth.json every named point's pixel position and visibility.
+
+    \b
+    Example:
+      fivepoint render tennis --out clip.mp4 --frames 200 --seed 1
+    """
     from ..synth.clip import render_clip
 
     try:

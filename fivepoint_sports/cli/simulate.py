@@ -13,14 +13,25 @@ from .common import PLOT_SUFFIXES, check_output, console, fail
 
 
 def simulate(
-    trials: Annotated[int, typer.Option(min=1, help="Trials per noise level.")] = 1000,
-    seed: Annotated[int, typer.Option(help="Random seed.")] = 0,
-    experiment: Annotated[str, typer.Option(help="fig17: noise on every point; fig18: noise on "
-                                                 "one point at a time.")] = "fig17",
-    plot: Annotated[Path | None, typer.Option(help="Draw the curves to this PNG (matplotlib).",
-                                              dir_okay=False)] = None,
+    trials: Annotated[int, typer.Option(min=1, help="Trials per noise level.", metavar="N")
+                      ] = 1000,
+    seed: Annotated[int, typer.Option(help="Random seed.", metavar="N")] = 0,
+    experiment: Annotated[str, typer.Option(
+        help="fig17: noise on every point; fig18: on one at a time.",
+        metavar="fig17|fig18")] = "fig17",
+    plot: Annotated[Path | None, typer.Option(
+        help="Draw the curves here (fig18: an image per point).", dir_okay=False,
+        metavar="FILE.png")] = None,
 ) -> None:
-    """Reproduce Chen (2016) Sec. VII-A: errors of 5P-calib and 3D-calib, with and without BA."""
+    """Reproduce the simulation of Chen (2016), section VII-A.
+
+    Mean errors of 5P-calib and 3D-calib, with and without bundle adjustment, at each
+    noise level, and against the paper's figures at sigma = 3 px.
+
+    \b
+    Example:
+      fivepoint simulate --trials 200 --experiment fig18 --plot fig18.png
+    """
     from ..lab import paper_simulation as sim
 
     if experiment not in ("fig17", "fig18"):

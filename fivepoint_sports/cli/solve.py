@@ -17,7 +17,7 @@ from ..courts.loader import list_courts, load_court, read_yaml
 from ..courts.model import Court
 from ..errors import CourtFileError
 from ..solve.from_points import CalibrationResult, calibrate_points
-from .common import console, fail
+from .common import COURT_METAVAR, COURT_NAMES, console, fail
 
 #: the largest image coordinate (px) and court coordinate (m) a points file may give: beyond
 #: them no camera is meant (a typo, or a value that would overflow the solve)
@@ -167,13 +167,24 @@ def _print_result(result: CalibrationResult, names: list[str] | None) -> None:
 
 
 def solve(
-    points_file: Annotated[Path, typer.Argument(help="YAML with image_size/principal_point and "
-                                                     "points.", exists=True, dir_okay=False)],
+    points_file: Annotated[Path, typer.Argument(
+        help="YAML of image_size (or principal_point) and points.", exists=True,
+        dir_okay=False, metavar="POINTS.yaml", show_default=False)],
     as_json: Annotated[bool, typer.Option("--json", help="Print JSON for machines.")] = False,
-    court: Annotated[str | None, typer.Option(help="Court name or YAML path for named points "
-                                                   "(overrides the file's `court`).")] = None,
+    court: Annotated[str | None, typer.Option(
+        help=f"Court of named points, instead of the file's: {COURT_NAMES} or a court YAML "
+             "path.", metavar=COURT_METAVAR)] = None,
 ) -> None:
-    """Camera from hand-picked points: focal, centre, pan/tilt/roll with standard deviations."""
+    """A camera from hand-picked points, with error bars.
+
+    The points are pixels with court coordinates, or with a court's keypoint names.
+    Prints the focal length, the camera's centre, pan, tilt and roll with their standard
+    deviations, and each point's error.
+
+    \b
+    Example:
+      fivepoint solve samples/tennis_points.yaml --json
+    """
     try:
         x, X, pp, names = load_points_file(points_file, court)
         result = calibrate_points(x, X, pp)
