@@ -52,7 +52,6 @@ from pathlib import Path
 
 import cv2
 import numpy as np
-from scipy.spatial.transform import Rotation
 
 from ..camera import Camera
 from .camera_csv import camera_from_row, read_camera_csv
@@ -233,8 +232,18 @@ def read_opencv(path: Path) -> Camera:
 
 
 # -- COLMAP ------------------------------------------------------------------------------------
+def colmap_rotation(wxyz: tuple[float, float, float, float]) -> np.ndarray:
+    """The rotation (3, 3) of a Hamilton quaternion ``(w, x, y, z)`` (normalised first)."""
+    w, x, y, z = np.asarray(wxyz, float) / np.linalg.norm(wxyz)
+    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
+                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
+                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
+
+
 def colmap_quaternions(R: np.ndarray) -> np.ndarray:
     """(N, 4) Hamilton quaternions ``(w, x, y, z)``, ``w >= 0``, of (N, 3, 3) rotations."""
+    from scipy.spatial.transform import Rotation  # here: SciPy's spatial takes 0.2-0.4 s
+
     xyzw = Rotation.from_matrix(np.asarray(R, dtype=float).reshape(-1, 3, 3)).as_quat()
     wxyz = np.roll(xyzw, 1, axis=1)
     return wxyz * np.where(wxyz[:, :1] < 0, -1.0, 1.0)
@@ -291,7 +300,7 @@ def read_colmap(model_dir: Path) -> list[tuple[str, Camera]]:
         for line in _data_lines(model_dir / "images.txt")[0::2]:  # then its points' line
             _id, *pose, cam_id, name = line.split(maxsplit=9)
             qw, qx, qy, qz, *t = (float(v) for v in pose)
-            R = Rotation.from_quat([qx, qy, qz, qw]).as_matrix()
+            R = colmap_rotation((qw, qx, qy, qz))
             f, cx, cy, k1, k2 = intrinsics[cam_id]
             pp = np.array([cx, cy]) - COLMAP_PIXEL_OFFSET
             out.append((name, Camera(f, R, -R.T @ np.array(t), pp, k1=k1, k2=k2)))
