@@ -93,8 +93,8 @@ PLOT_NAMES = ("focal_px", "pan_deg", "tilt_deg", "roll_deg", "cam_x", "cam_y", "
               "reproj_rms_px")
 #: one plot per quantity: (title, series)
 PLOT_PANELS = (("focal length (px)", ("focal_px",)),
-               ("pan, tilt, roll (deg)", ("pan_deg", "tilt_deg", "roll_deg")),
-               ("position (m)", ("cam_x", "cam_y", "cam_z")),
+               ("pan red, tilt green, roll blue (deg)", ("pan_deg", "tilt_deg", "roll_deg")),
+               ("position x red, y green, z blue (m)", ("cam_x", "cam_y", "cam_z")),
                ("reprojection error (px)", ("reproj_rms_px",)))
 #: a series' error band, the value -+ one std: ``plots/<name>/low`` and ``plots/<name>/high``
 BAND = ("low", "high")
@@ -122,22 +122,28 @@ SERIES_RGB = {"focal_px": (230, 230, 230), "pan_deg": (255, 90, 90), "tilt_deg":
               "roll_deg": (90, 150, 255), "cam_x": (255, 90, 90), "cam_y": (90, 220, 90),
               "cam_z": (90, 150, 255), "reproj_rms_px": (255, 200, 0)}
 
-def default_blueprint() -> rrb.Blueprint:
-    """Viewer layout, a dashboard: the image over one plot per quantity (with its error band)
-    on the left; the bird's-eye view (far side at the top, as the court diagram) and the 3-D
-    view on the right."""
+def default_blueprint(court: Court | None = None) -> rrb.Blueprint:
+    """Viewer layout, a dashboard: the image over one plot per quantity (its error band a
+    fainter line on each side; series named in the panel's title, no legend) on the left; the
+    bird's-eye view (far side at the top, as the court diagram; framed on ``court`` and its
+    surroundings, where the broadcast cameras stand) and the 3-D view on the right."""
     plots = [rrb.TimeSeriesView(origin=PLOTS, name=title,
-                                contents=[f"{PLOTS}/{n}/**" for n in names])
+                                contents=[f"{PLOTS}/{n}/**" for n in names],
+                                plot_legend=rrb.PlotLegend(visible=False))
              for title, names in PLOT_PANELS]
+    bounds = None
+    if court is not None:  # in the view's y, the court's mirrored
+        half = 0.75 * max(court.length, court.width) + 10.0
+        bounds = rrb.VisualBounds2D(x_range=[-half, half], y_range=[-half, half])
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(
                 rrb.Spatial2DView(origin=IMAGE, name="image"),
-                rrb.Grid(*plots),
+                rrb.Grid(*plots, grid_columns=2),
                 row_shares=[3, 2],
             ),
             rrb.Vertical(
-                rrb.Spatial2DView(origin="/", contents=[f"{BIRDSEYE}/**"],
+                rrb.Spatial2DView(origin="/", contents=[f"{BIRDSEYE}/**"], visual_bounds=bounds,
                                   name="bird's-eye (court m)"),
                 rrb.Spatial3DView(origin=WORLD, name="world"),
             ),
@@ -217,6 +223,7 @@ class Recording:
         self._closed = False
         self._live: set[str] = set()
         self._position = 0  # of the next frame written, in the run
+        self._frustum_image_shown = False  # the frame is in the frustum now
         self._court_polys = court.polylines(line_step_m)
         self._object_polys = object_polylines(court, line_step_m)
         self._point_radius = 0.006 * max(court.length, court.width)
@@ -236,7 +243,7 @@ class Recording:
                 sinks.append(sink)
         try:
             self.rec.set_sinks(*sinks,
-                               default_blueprint=default_blueprint() if blueprint else None)
+                               default_blueprint=default_blueprint(court) if blueprint else None)
         except Exception:  # e.g. the file cannot be created: no server left behind
             self._stop_server()
             raise
@@ -418,6 +425,7 @@ class Recording:
 
         for path in sorted(self._live - logged):  # each entity logged, the camera's image too
             rec.log(path, rr.Clear(recursive=False))
+            self._frustum_image_shown &= path != WORLD_PINHOLE
         self._live = logged
 
     def _log_calibrated(self, log: Any, camera: Camera, result: Any,
@@ -505,9 +513,10 @@ class Recording:
         if self.frustum_image and encoded is not None:
             log(WORLD_PINHOLE, pinhole, encoded)
         else:
-            if WORLD_PINHOLE in self._live:  # drop an earlier frame's image from the frustum
+            if self._frustum_image_shown:  # drop an earlier frame's image from the frustum
                 self.rec.log(WORLD_PINHOLE, rr.Clear(recursive=False))
             log(WORLD_PINHOLE, pinhole)
+        self._frustum_image_shown = self.frustum_image and encoded is not None
 
     def _log_plots(self, log: Any, camera: Camera, result: Any) -> None:
         """The scalars over time, one plot per quantity (:data:`PLOT_PANELS`): focal, angles,
