@@ -376,6 +376,22 @@ def cli_help() -> tuple[bool, bool, str]:
     return "--workers" in p.stdout, "--chunk-frames" in p.stdout, ""
 
 
+def _timed_python() -> float:
+    t0 = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "pass"], check=True)
+    return time.perf_counter() - t0
+
+
+def startup_s(runs: int = 5) -> float:
+    """Median wall time (s) of ``fivepoint --help``: Python's start, the imports, the parse."""
+    times = []
+    for _ in range(runs):
+        t0 = time.perf_counter()
+        _cli(["--help"], 60)
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times))
+
+
 def run_cli(workers: int | None, clips: dict[str, Path], truths: dict[str, list[TruthFrame]],
             folder: Path, chunk_frames: int | None = None) -> Run:
     groups = []
@@ -598,6 +614,9 @@ def main(argv: list[str] | None = None) -> int:
                                  f"excluded); its {len(colds)} other frames (cold starts and "
                                  f"failures) {_median(colds):.0f} ms")
         cli_runs: list[Run] = []
+        bare = _median([_timed_python() for _ in range(5)])
+        notes.append(f"start-up: `fivepoint --help` {startup_s():.2f} s (median of 5; "
+                     f"Python alone {bare:.2f} s)")
         if args.no_cli:
             notes.append("fivepoint calibrate: left out (--no-cli)")
         elif clips:

@@ -39,3 +39,14 @@ def test_an_unknown_name_is_an_attribute_error() -> None:
         assert "no_such_name" in str(exc)
     else:
         raise AssertionError("no AttributeError")
+
+
+def test_the_command_line_starts_without_opencv_scipy_or_rerun() -> None:
+    """``fivepoint --help`` and the parsing of any command load none of the heavy libraries:
+    each command imports what it runs."""
+    code = ("import sys, fivepoint_sports.cli.app; "
+            "print(sorted(m for m in ('cv2', 'scipy', 'rerun', 'distributed') "
+            "if m in sys.modules))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         check=True).stdout.strip()
+    assert out == "[]"

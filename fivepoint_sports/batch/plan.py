@@ -12,8 +12,6 @@ from dataclasses import dataclass
 from itertools import groupby
 from pathlib import Path
 
-import cv2
-
 from ..media import is_video
 from .sources import expand_inputs, frame_positions
 
@@ -33,6 +31,8 @@ def sequences(paths: list[str]) -> list[list[str]]:
 def _video_length(path: str) -> int:
     """Frames of a video as its container says: 0 when it does not say, 1 when the file cannot
     be opened (it will give one row saying why)."""
+    import cv2  # here: the command line starts without OpenCV
+
     cap = cv2.VideoCapture(path)
     try:
         return max(int(cap.get(cv2.CAP_PROP_FRAME_COUNT)), 0) if cap.isOpened() else 1

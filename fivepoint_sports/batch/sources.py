@@ -8,7 +8,6 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
-import cv2
 import numpy as np
 
 from ..media import IMAGE_SUFFIXES, VIDEO_SUFFIXES, is_video
@@ -93,6 +92,8 @@ def read_frames(path: str, start: int = 0, max_pixels: int = MAX_PIXELS) -> Iter
     frames are larger than ``max_pixels`` (told from its header, before decoding) ``too_large``;
     so does a folder (:func:`expand_inputs` leaves only one without images or videos:
     ``no_images``, or ``unreadable`` where it cannot be listed)."""
+    import cv2  # here: the command line starts without OpenCV
+
     p = Path(path)
     if not p.exists():
         yield Frame(path, 0, None, None, "missing")

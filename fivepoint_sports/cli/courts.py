@@ -12,7 +12,6 @@ from ..courts.loader import list_courts, load_court
 from ..courts.model import Court
 from ..errors import CourtFileError
 from ..media import IMAGE_SUFFIXES
-from ..outputs.court_diagram import draw_birdseye
 from .common import COURT_METAVAR, COURT_NAMES, check_output, console, fail
 
 
@@ -73,6 +72,8 @@ def courts(
         court = load_court(name)
         console.print(court_table(court))
         if image is not None:
+            from ..outputs.court_diagram import draw_birdseye  # OpenCV, when drawn
+
             draw_birdseye(court, image)
             console.print(f"diagram written to {image}")
     except (CourtFileError, ValueError, OSError) as exc:

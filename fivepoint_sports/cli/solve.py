@@ -6,7 +6,7 @@ import json
 import math
 import reprlib
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import numpy as np
 import typer
@@ -16,8 +16,10 @@ from rich.table import Table
 from ..courts.loader import list_courts, load_court, read_yaml
 from ..courts.model import Court
 from ..errors import CourtFileError
-from ..solve.from_points import CalibrationResult, calibrate_points
 from .common import COURT_METAVAR, COURT_NAMES, console, fail
+
+if TYPE_CHECKING:  # the solver (SciPy) is imported when a solve runs: the CLI starts fast
+    from ..solve.from_points import CalibrationResult
 
 #: the largest image coordinate (px) and court coordinate (m) a points file may give: beyond
 #: them no camera is meant (a typo, or a value that would overflow the solve)
@@ -187,6 +189,8 @@ def solve(
     """
     try:
         x, X, pp, names = load_points_file(points_file, court)
+        from ..solve.from_points import calibrate_points
+
         result = calibrate_points(x, X, pp)
     except (ValueError, OSError) as exc:  # DegenerateConfigurationError is a ValueError
         raise fail(str(exc)) from None

@@ -50,7 +50,6 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
-import cv2
 import numpy as np
 
 from ..camera import Camera
@@ -187,6 +186,8 @@ def export_cameras(csv_path: str | Path, fmt: str, out_dir: str | Path) -> Expor
 # -- OpenCV ------------------------------------------------------------------------------------
 def write_opencv(frames: Sequence[ExportFrame], out_dir: Path) -> list[Path]:
     """One ``cv2.FileStorage`` YAML per frame, ``<name>.yml``."""
+    import cv2  # here: the command line starts without OpenCV
+
     paths = []
     for f in frames:
         path = out_dir / f"{f.name}.yml"
@@ -214,6 +215,8 @@ def write_opencv(frames: Sequence[ExportFrame], out_dir: Path) -> list[Path]:
 
 def read_opencv(path: Path) -> Camera:
     """The camera of one YAML :func:`write_opencv` wrote (a pinhole with ``k1``, ``k2``)."""
+    import cv2  # here: the command line starts without OpenCV
+
     fs = cv2.FileStorage(str(path), cv2.FILE_STORAGE_READ)
     if not fs.isOpened():
         raise ValueError(f"{path}: not an OpenCV FileStorage file")
