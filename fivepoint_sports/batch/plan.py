@@ -49,7 +49,10 @@ class Chunk:
     Frames listed in ``skip`` (source, frame) are already done: they are read and tracked
     through (so that the frames after them track as they did) but not returned. ``files`` are
     the absolute paths read (``sources`` are the names as given, written to the CSV);
-    ``expected`` is how many frames the chunk should return (0 when unknown).
+    ``expected`` is how many frames the chunk should return (0 when unknown). A video's chunk
+    ``at_cuts`` runs from its first shot cut at or after ``start`` (``start`` itself when 0)
+    to before its first cut at or after ``stop``: it begins where a tracker starts afresh
+    anyway, so that the chunks of a run give the rows of the clip calibrated whole.
     """
 
     sources: tuple[str, ...]
@@ -60,12 +63,14 @@ class Chunk:
     skip: frozenset[tuple[str, int]] = frozenset()
     expected: int = 0
     indices: tuple[int, ...] = ()
+    at_cuts: bool = False
 
     @property
     def label(self) -> str:
         if self.video:
             end = "end" if self.stop is None else str(self.stop - 1)
-            return f"{self.sources[0]} frames {self.start}-{end}"
+            cuts = " (at its cuts)" if self.at_cuts else ""
+            return f"{self.sources[0]} frames {self.start}-{end}{cuts}"
         if len(self.sources) == 1:
             return self.sources[0]
         return f"{self.sources[0]} .. {self.sources[-1]} ({len(self.sources)} images)"
@@ -86,13 +91,14 @@ def _by_source(pairs: Iterable[tuple[str, int]]) -> dict[str, set[int]]:
     return out
 
 
-def _replay_from(first: int, start: int, starts: set[int] | None) -> int:
-    """Where a chunk that starts at ``start`` resumes to give its first missing frame
-    ``first`` as the run before did: the last of that run's cold starts ``starts`` at or
-    before it (the chunk's start is one), or ``first`` itself when they are not known."""
+def _replay_from(first: int, starts: set[int] | None) -> int:
+    """Where a chunk resumes to give its first missing frame ``first`` as the run before did:
+    the last of that run's cold starts ``starts`` at or before it (its shot's start, which
+    may lie in the chunk before: a run's chunks begin at cuts), else the input's first frame
+    (where every run starts cold); ``first`` itself when they are not known."""
     if starts is None:
         return first
-    return max([start, *(s for s in starts if start <= s <= first)])
+    return max((s for s in starts if s <= first), default=0)
 
 
 def plan_chunks(inputs: list[str], chunk_frames: int | None = None,
@@ -132,7 +138,7 @@ def plan_chunks(inputs: list[str], chunk_frames: int | None = None,
                 continue
             cold = None if starts_by_source is None else {
                 k for k, p in enumerate(piece) if index[k] in starts_by_source.get(p, ())}
-            first = _replay_from(missing[0], 0, cold)
+            first = _replay_from(missing[0], cold)
             piece, index = piece[first:missing[-1] + 1], index[first:missing[-1] + 1]
             skip = frozenset((p, k) for p, k in zip(piece, index)
                              if k in done_by_source.get(p, ()))
@@ -143,7 +149,14 @@ def plan_chunks(inputs: list[str], chunk_frames: int | None = None,
 
 def _video_chunks(path: str, step: int | None, done: set[int],
                   starts: set[int] | None) -> list[Chunk]:
+    """A video's chunks: of ``step`` frames, moved to the shot cuts (:attr:`Chunk.at_cuts`)
+    when none of its frames is done, else from where each resumes (its shot's start)."""
     n = _video_length(path)
+    if not done:
+        bounds = _bounds(n, step)
+        return [Chunk((path,), (os.path.abspath(path),), True, start, stop,
+                      expected=(n if stop is None else stop) - start if n else 0,
+                      at_cuts=len(bounds) > 1) for start, stop in bounds]
     out = []
     for start, stop in _bounds(n, step):
         if stop is None and n == 0:  # length unknown: from the first missing frame to the end
@@ -157,10 +170,12 @@ def _video_chunks(path: str, step: int | None, done: set[int],
             # the last chunk reads to the end of the video if its last frame is missing (the
             # container's count may be short), else it stops after its last missing frame
             last_stop = None if stop is None and missing[-1] == n - 1 else missing[-1] + 1
-        first = _replay_from(missing[0], start, starts)
+        first = _replay_from(missing[0], starts)
+        # replayed and not returned: the done frames, and those before its first missing one
+        # (a replay from before ``start`` goes through the chunk before's frames)
         between = (i for i in done if i >= first) if last_stop is None else \
             (i for i in range(first, last_stop) if i in done)
-        skip = frozenset((path, i) for i in between)
+        skip = frozenset((path, i) for i in (*between, *range(first, missing[0])))
         out.append(Chunk((path,), (os.path.abspath(path),), True, first, last_stop, skip,
                          len(missing) if n else 0))
     return out

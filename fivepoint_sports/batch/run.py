@@ -18,7 +18,7 @@ from ..courts.loader import load_court
 from ..courts.model import Court
 from ..frames.cold import calibrate_image
 from ..frames.result import FrameRecord, FrameResult
-from ..frames.tracking import Tracker
+from ..frames.tracking import Tracker, is_cut, shot_thumbnail
 from ..outputs.debug_sheet import debug_sheet_jpeg
 from ..register.model import ModelLines, model_lines
 from .plan import Chunk, plan_chunks
@@ -42,10 +42,12 @@ def chunk_results(chunk: Chunk, court: Court, *, model: ModelLines | None = None
     tracker = Tracker(court, principal_point, fix_position, model, lens) if track else None
     indices = chunk.indices or (0,) * len(chunk.sources)
     for source, file, position in zip(chunk.sources, chunk.files, indices):
-        frames = read_frames(file, chunk.start if chunk.video else 0, max_pixels)
+        start = chunk.start if chunk.video else 0
+        frames = read_frames(file, max(start - 1, 0) if chunk.at_cuts else start, max_pixels)
+        chosen = between_cuts(frames, start, chunk.stop) if chunk.at_cuts else frames
         try:
-            for frame in frames:
-                if chunk.stop is not None and frame.index >= chunk.stop:
+            for frame in chosen:
+                if chunk.stop is not None and frame.index >= chunk.stop and not chunk.at_cuts:
                     break
                 frame = replace(frame, source=source)
                 if not chunk.video:
@@ -65,6 +67,30 @@ def chunk_results(chunk: Chunk, court: Court, *, model: ModelLines | None = None
                     yield frame, result
         finally:
             frames.close()
+
+
+def between_cuts(frames: Iterator[Frame], start: int, stop: int | None) -> Iterator[Frame]:
+    """The frames of a video (``frames``, read from ``start - 1``) from its first shot cut at
+    or after ``start`` (``start`` itself when 0) to before its first cut at or after ``stop``
+    (the end when None), told by the tracker's own test (:func:`.is_cut` on
+    :func:`.shot_thumbnail`): the frames a tracker calibrates exactly as it would the whole
+    clip, since it starts afresh at a cut. Only the frames before the first cut and those
+    from ``stop - 1`` on are looked at; a chunk without a cut reads no further than ``stop``."""
+    previous, started = None, start == 0
+    for frame in frames:
+        looked_at = not started or (stop is not None and frame.index >= stop - 1)
+        thumb = shot_thumbnail(frame.image) if looked_at and frame.image is not None else None
+        cut = thumb is not None and is_cut(previous, thumb)
+        previous = thumb
+        if not started:
+            if stop is not None and frame.index >= stop:
+                return  # no cut within it: the chunk before runs on through its frames
+            started = frame.index >= start and cut
+            if not started:
+                continue
+        if stop is not None and frame.index >= stop and cut:
+            return  # the next chunk's first frame (this one's first, when it has none)
+        yield frame
 
 
 def calibrate_inputs(inputs: str | Path | Sequence[str | Path], court: Court | str | Path, *,

@@ -63,6 +63,12 @@ def _thumbnail(gray: np.ndarray) -> np.ndarray:
     return cv2.resize(gray, (64, 36), interpolation=cv2.INTER_AREA).astype(np.float32)
 
 
+def shot_thumbnail(image: np.ndarray) -> np.ndarray:
+    """The thumbnail of a frame that the cut test compares (:func:`is_cut`), as
+    :meth:`Tracker.step` makes it: grey, at the working size, 64 x 36."""
+    return _thumbnail(to_gray(at_working_size(image)[0]))
+
+
 def is_cut(previous: np.ndarray | None, current: np.ndarray) -> bool:
     """A shot cut between two thumbnails (the picture changes at once)."""
     return previous is None or float(np.mean(np.abs(previous - current))) > CUT_THRESHOLD

@@ -122,12 +122,16 @@ def test_two_workers_calibrate_every_frame(clips: list[Path], parallel_csv: Path
 
 
 def test_parallel_rows_equal_serial_rows_with_the_same_chunks(serial_csv: Path,
-                                                              parallel_csv: Path) -> None:
+                                                              parallel_csv: Path,
+                                                              clips: list[Path],
+                                                              tmp_path: Path) -> None:
     assert_same_rows(rows_of(parallel_csv), rows_of(serial_csv))
-    # tracking restarted at each chunk start: a cold method there
-    for (_, frame), row in rows_of(serial_csv).items():
-        if frame % 10 == 0:
-            assert row["method"] in ("five_point", "homography")
+    # chunks begin at shot cuts, where tracking starts afresh anyway: the rows of the clips
+    # calibrated whole (a chunk cut inside a shot changed most of its frames before)
+    whole = tmp_path / "whole.csv"
+    code, output = calibrate(*clips, "--csv", whole)
+    assert code == 0, output
+    assert_same_rows(rows_of(serial_csv), rows_of(whole))
 
 
 def test_plan_and_resume_recompute_exactly_the_deleted_rows(clips: list[Path],
@@ -149,14 +153,19 @@ def test_plan_and_resume_recompute_exactly_the_deleted_rows(clips: list[Path],
     assert sum(c.expected for c in plan) == len(deleted)
     # told where the run's shots started, each chunk replays its shot cut off from its start
     starts = shot_starts(out)
-    assert {(first, 10), (second, 0), (second, 10), (second, 20)} <= starts  # (first, 0) gone
+    assert (second, 0) in starts and (first, 0) not in starts  # deleted
     plan = plan_chunks([first, second], 10, done, starts)
-    replay = max(s for src, s in starts if src == first and 10 <= s <= 13)
+
+    def shot_start(source: str, frame: int) -> int:  # the last at or before, else the clip's
+        return max((s for src, s in starts if src == source and s <= frame), default=0)
+
+    replay = shot_start(first, 13)  # the run's chunks began at cuts: maybe before 10
     assert [(c.sources[0], c.start, c.stop) for c in plan] == [
-        (first, 0, 2), (first, replay, 18), (second, max(
-            s for src, s in starts if src == second and s <= 9), 10), (second, max(
-                s for src, s in starts if src == second and 20 <= s <= 23), None)]
-    assert plan[1].skip == {(first, i) for i in range(replay, 18)} - deleted
+        (first, 0, 2), (first, replay, 18), (second, shot_start(second, 9), 10),
+        (second, shot_start(second, 23), None)]
+    # replayed, not written again: the frames done, and the chunk before's missing ones
+    assert plan[1].skip == {(first, i) for i in range(replay, 18)} - {
+        (first, 13), (first, 14), (first, 17)}
     assert sum(c.expected for c in plan) == len(deleted)
 
     code, output = calibrate(first, second, "--csv", out, "--workers", 2, "--chunk-frames", 10,
@@ -289,11 +298,14 @@ def test_the_command_reports_a_failed_chunk_and_exits_1(clips: list[Path], tmp_p
                 yield parallel.ChunkOutcome(i, chunk, *run_chunk(chunk, court, options))
 
     monkeypatch.setattr(parallel, "ParallelRunner", InProcess)
+    clip = tmp_path / "cuts.mp4"  # shots of 2-6 s at 5 frames/s: cuts at frames 22 and 29
+    render_clip("tennis", clip, frames=40, seed=3, size=(640, 360), fps=5)
     out = tmp_path / "c.csv"
-    result = runner.invoke(app, ["calibrate", str(clips[0]), "--court", "tennis", "--csv",
+    result = runner.invoke(app, ["calibrate", str(clip), "--court", "tennis", "--csv",
                                  str(out), "--workers", "2", "--chunk-frames", "20"])
     assert result.exit_code == 1 and "boom" in result.output and "--resume" in result.output
-    assert sorted(int(r["frame"]) for r in read_camera_csv(out)) == list(range(20, FRAMES))
+    # the second chunk begins at the first cut from frame 20 on
+    assert sorted(int(r["frame"]) for r in read_camera_csv(out)) == list(range(22, 40))
 
 
 class Sink:
