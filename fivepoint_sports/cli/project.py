@@ -9,7 +9,14 @@ from typing import Annotated
 
 import typer
 
-from ..outputs.points import court_to_image, image_to_court, write_points_csv
+from ..outputs.points import (
+    COURT_COLUMNS,
+    IMAGE_COLUMNS,
+    court_to_image,
+    image_to_court,
+    points_header,
+    write_points_csv,
+)
 from .common import check_not_an_input, check_output, console, fail
 
 
@@ -45,7 +52,9 @@ def project(
     check_not_an_input([("--out", out)], [str(cameras), str(points)])
     try:
         rows = (court_to_image if to_image else image_to_court)(cameras, points)
-        write_points_csv(out, rows)
+        added = IMAGE_COLUMNS if to_image else COURT_COLUMNS
+        header = [] if rows else [*points_header(points), *added]  # a file of no points
+        write_points_csv(out, rows, [c for c in dict.fromkeys(header)])
     except (ValueError, OSError) as exc:
         raise fail(str(exc)) from None
     counts = Counter(row["status"] for row in rows)

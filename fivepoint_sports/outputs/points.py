@@ -161,6 +161,12 @@ def court_to_image(cameras: Cameras, points: Points) -> list[dict[str, Any]]:
             for r, p, st in zip(rows, uv, status)]
 
 
+def points_header(path: str | Path) -> list[str]:
+    """The column names of a points CSV (its first line; [] for an empty file)."""
+    with open(path, newline="", encoding="utf-8-sig") as fh:
+        return next(csv.reader(fh), [])
+
+
 def read_points_csv(path: str | Path) -> tuple[list[dict[str, str]], list[str]]:
     """A points CSV's rows (dicts of strings, in the file's column order) and, for each, where
     it is (``<path>: line <n>``) for messages; a ValueError naming the file for what is no
@@ -181,10 +187,17 @@ def read_points_csv(path: str | Path) -> tuple[list[dict[str, str]], list[str]]:
     return rows, where
 
 
-def write_points_csv(path: str | Path, rows: Sequence[Mapping[str, Any]]) -> None:
-    """Rows (as :func:`image_to_court` or :func:`court_to_image` give them) as a CSV: every
-    field in the order first met; floats in full (``repr``), NaN as an empty field."""
-    columns: dict[str, None] = {}
+#: the columns :func:`image_to_court` and :func:`court_to_image` add to a point's
+COURT_COLUMNS = ("x_m", "y_m", "std_x_m", "std_y_m", "status")
+IMAGE_COLUMNS = ("u", "v", "status")
+
+
+def write_points_csv(path: str | Path, rows: Sequence[Mapping[str, Any]],
+                     columns: Sequence[str] = ()) -> None:
+    """Rows (as :func:`image_to_court` or :func:`court_to_image` give them) as a CSV:
+    ``columns`` first (the header of a file without rows), then every other field in the order
+    first met; floats in full (``repr``), NaN as an empty field."""
+    columns = dict.fromkeys(columns)
     for row in rows:
         columns.update(dict.fromkeys(row))
     with open(path, "w", newline="", encoding="utf-8") as fh:

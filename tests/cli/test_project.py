@@ -103,3 +103,18 @@ def test_cameras_that_are_no_camera_csv_and_ambiguous_frames(tmp_path: Path,
     assert "frame 0 is in the camera CSV for several sources" in " ".join(result.output.split())
     result = runner.invoke(app, ["project", str(cameras), str(feet), "--out", str(feet)])
     assert result.exit_code == 1 and "is one of the inputs" in result.output
+
+
+@pytest.mark.parametrize("to_image, header, added", [
+    (False, "frame,id,u,v,team", ["x_m", "y_m", "std_x_m", "std_y_m", "status"]),
+    (True, "frame,id,x_m,y_m", ["u", "v", "status"])])
+def test_a_points_file_without_points_gives_the_header(tmp_path: Path, cameras: Path,
+                                                       to_image: bool, header: str,
+                                                       added: list[str]) -> None:
+    points, out = tmp_path / "none.csv", tmp_path / "out.csv"
+    points.write_text(header + "\n")
+    result = runner.invoke(app, ["project", str(cameras), str(points), "--out", str(out),
+                                 *(["--to-image"] if to_image else [])])
+    assert result.exit_code == 0, result.output
+    columns = list(dict.fromkeys([*header.split(","), *added]))
+    assert out.read_text().splitlines() == [",".join(columns)]
