@@ -103,7 +103,8 @@ def fit_lens(camera: Camera, evidence: LineEvidence, model: ModelLines, floor: f
     lensed = camera
     try:
         for search in LENS_SCHEDULE:
-            matches = match_samples(lensed, evidence, model, search, floor)
+            matches = before if lensed is camera and search == 3.0 else \
+                match_samples(lensed, evidence, model, search, floor)
             lensed = refine_point_to_line(lensed, matches.world, matches.image, matches.normals,
                                           huber_px=1.5, max_iterations=10, lens=prior)
     except (DegenerateConfigurationError, ValueError, np.linalg.LinAlgError):

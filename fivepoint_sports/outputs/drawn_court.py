@@ -78,12 +78,20 @@ def project_polylines(camera: Camera, polylines: list[np.ndarray],
     return out
 
 
+def court_polylines(court: Court, step: float = 0.25) -> list[np.ndarray]:
+    """The court's lines and reference objects as (K, 3) polylines, a point every ``step`` m or
+    less (what :func:`draw_court` draws; compute once, draw every frame)."""
+    return court.polylines(step) + object_polylines(court, step)
+
+
 def draw_court(image: np.ndarray, camera: Camera, court: Court, colour: tuple = (0, 255, 0),
-               thickness: int = 1, step: float = 0.25) -> np.ndarray:
+               thickness: int = 1, step: float = 0.25,
+               polylines: list[np.ndarray] | None = None) -> np.ndarray:
     """The court's lines and reference objects drawn back with ``camera`` into ``image`` (in
-    place; returned), anti-aliased at sub-pixel positions."""
+    place; returned), anti-aliased at sub-pixel positions; ``polylines`` those of
+    :func:`court_polylines`, where the caller keeps them."""
     h, w = image.shape[:2]
-    polylines = court.polylines(step) + object_polylines(court, step)
+    polylines = court_polylines(court, step) if polylines is None else polylines
     pieces = [np.round(p * 16).astype(np.int32) for p in
               project_polylines(camera, polylines, (w, h))]
     if pieces:

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..courts.model import Court
 from ..frames.result import FrameRecord
-from .drawn_court import draw_court
+from .drawn_court import court_polylines, draw_court
 
 #: BGR: the court of a calibrated frame, and the corner's text
 OVERLAY_COURT_BGR = (0, 255, 0)
@@ -19,14 +19,16 @@ STATUS_OK_BGR = (255, 255, 255)
 STATUS_FAILED_BGR = (0, 0, 255)
 
 
-def overlay_frame(image: np.ndarray, record: FrameRecord, court: Court) -> np.ndarray:
-    """A copy of ``image`` with the court drawn through the record's camera (where it has one)
-    and, top left, its file, frame, status and method."""
+def overlay_frame(image: np.ndarray, record: FrameRecord, court: Court,
+                  polylines: list[np.ndarray] | None = None) -> np.ndarray:
+    """A copy of ``image`` with the court drawn through the record's camera (where it has one;
+    ``polylines`` the court's, :func:`.court_polylines`, where kept across frames) and, top
+    left, its file, frame, status and method."""
     out = image.copy() if image.ndim == 3 else cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
     ok = record.status == "ok" and record.camera is not None
     if ok:
         draw_court(out, record.camera, court, OVERLAY_COURT_BGR,
-                   thickness=max(1, round(out.shape[1] / 640)))
+                   thickness=max(1, round(out.shape[1] / 640)), polylines=polylines)
     text = f"{Path(record.source).name} {record.frame}  {record.status}"
     text += f" ({record.method})" if ok and record.method else ""
     scale = out.shape[1] / 1600
@@ -46,6 +48,7 @@ class OverlayVideo:
         if not fps > 0:
             raise ValueError(f"fps must be > 0, got {fps!r}")
         self.path, self.court, self.fps = Path(path), court, float(fps)
+        self._polylines = court_polylines(court)  # drawn on every frame
         self._writer: cv2.VideoWriter | None = None
         self._size: tuple[int, int] | None = None
         self.frames = 0
@@ -66,7 +69,7 @@ class OverlayVideo:
     def write(self, record: FrameRecord, image: np.ndarray | None = None) -> None:
         if image is None or record.error:
             return
-        frame = overlay_frame(image, record, self.court)
+        frame = overlay_frame(image, record, self.court, self._polylines)
         if self._writer is None:
             self._size = (frame.shape[1], frame.shape[0])
             self._writer = cv2.VideoWriter(str(self.path), cv2.VideoWriter_fourcc(*"mp4v"),
