@@ -93,6 +93,13 @@ def between_cuts(frames: Iterator[Frame], start: int, stop: int | None) -> Itera
         yield frame
 
 
+def _named(inputs: str | Path | Sequence[str | Path], court: Court | str | Path
+           ) -> tuple[list[str], Court]:
+    """The inputs as a list of names and the court as a model (loaded from a name or path)."""
+    names = [str(inputs)] if isinstance(inputs, (str, Path)) else [str(i) for i in inputs]
+    return names, court if isinstance(court, Court) else load_court(court)
+
+
 def calibrate_inputs(inputs: str | Path | Sequence[str | Path], court: Court | str | Path, *,
                      principal_point: np.ndarray | None = None, track: bool = True,
                      fix_position: bool = True, done: frozenset[tuple[str, int]] = frozenset(),
@@ -112,9 +119,7 @@ def calibrate_inputs(inputs: str | Path | Sequence[str | Path], court: Court | s
     (see :func:`.plan_chunks`). With ``chunk_frames``, tracking restarts every that many
     frames, as in a parallel run with the same chunks (which then gives the same rows);
     ``lens`` False gives pinhole cameras; a folder's images are at ``frame / fps`` seconds."""
-    inputs = [str(inputs)] if isinstance(inputs, (str, Path)) else [str(i) for i in inputs]
-    if not isinstance(court, Court):
-        court = load_court(court)
+    inputs, court = _named(inputs, court)
     model = model_lines(court)
     for chunk in plan_chunks(inputs, chunk_frames, done):
         yield from chunk_results(chunk, court, model=model, principal_point=principal_point,
@@ -170,9 +175,7 @@ def iter_cameras(inputs: str | Path | Sequence[str | Path], court: Court | str |
     :class:`.Court`, a court name or a YAML path; ``options``: those of :class:`RunOptions`
     (``track=False``, ``lens=False``, ``fps=25``, ...). A frame that could not be read is
     a record with ``error`` set."""
-    inputs = [str(inputs)] if isinstance(inputs, (str, Path)) else [str(i) for i in inputs]
-    if not isinstance(court, Court):
-        court = load_court(court)
+    inputs, court = _named(inputs, court)
     run_options, model = RunOptions(**options), model_lines(court)
     for chunk in plan_chunks(inputs):
         with closing(chunk_records(chunk, court, run_options, model=model)) as records:

@@ -69,6 +69,11 @@ def shot_thumbnail(image: np.ndarray) -> np.ndarray:
     return _thumbnail(to_gray(at_working_size(image)[0]))
 
 
+def _k1_std(std: dict[str, float]) -> dict[str, float]:
+    """The lens' part of a fit's error bars (``k1``; empty where it has none)."""
+    return {"k1": std["k1"]} if "k1" in std else {}
+
+
 def is_cut(previous: np.ndarray | None, current: np.ndarray) -> bool:
     """A shot cut between two thumbnails (the picture changes at once)."""
     return previous is None or float(np.mean(np.abs(previous - current))) > CUT_THRESHOLD
@@ -188,7 +193,7 @@ class Tracker:
                                  TRACK_SCHEDULE[-1], self._polarity == EITHER_LINES)
         self._fractions = [len(matches.world) / max(matches.in_view, 1)]
         self._explained = cold.explained_fraction
-        self._lens_std = {k: v for k, v in cold.std.items() if k == "k1"}
+        self._lens_std = _k1_std(cold.std)
         self._lens_focal = cold.camera.focal_px
 
     def _recheck(self, image: np.ndarray, gray: np.ndarray, tracked: FrameResult) -> FrameResult:
@@ -222,8 +227,7 @@ class Tracker:
         self._fractions.append(fraction)
         if prior is not None:
             self._lens_focal = cam.focal_px
-            self._lens_std = {k: v for k, v in line_fit_std(cam, matches, lens=True).items()
-                              if k == "k1"}
+            self._lens_std = _k1_std(line_fit_std(cam, matches, lens=True))
         method = TRACKED_METHODS[0] if self._fixed is None else TRACKED_METHODS[1]
         if self.fix_position and self._fixed is None:
             self._centres.append(cam.centre)

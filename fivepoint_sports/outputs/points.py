@@ -219,8 +219,7 @@ def _point_rows(points: Points, required: tuple[str, ...]
     """The point rows (copies) and where each is, checked for the ``required`` columns."""
     if isinstance(points, (str, Path)):
         rows, where = read_points_csv(points)
-        with open(points, newline="", encoding="utf-8-sig") as fh:
-            header = next(csv.reader(fh), [])
+        header = points_header(points)
         missing = [c for c in required if c not in header]
         if missing:
             raise ValueError(f"{points}: no column {', '.join(missing)} (the header has "
