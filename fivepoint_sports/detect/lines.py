@@ -14,7 +14,7 @@ from dataclasses import dataclass, field
 import cv2
 import numpy as np
 
-from .pixels import BRIGHT_LINES, EITHER_LINES, mask_nonzero, smooth_luminance
+from .pixels import BRIGHT_LINES, EDGE_LINES, EITHER_LINES, mask_nonzero, smooth_luminance
 from .ridge import LineEvidence
 from .surface import is_grey, surface_margin
 
@@ -68,6 +68,8 @@ class ImageLine:
 
 #: Hough segments shorter than this fraction of the image diagonal are ignored
 MIN_SEGMENT_FRAC = 0.03
+#: the gaps (px) a Hough segment may bridge
+HOUGH_GAP_PX = 5
 #: segments whose lines differ by less than this angle (deg) and offset (px) are merged
 MERGE_ANGLE_DEG = 2.0
 MERGE_OFFSET_PX = 6.0
@@ -153,7 +155,8 @@ def hough_segments(pixels: np.ndarray, min_len: float, look: int = 0) -> np.ndar
     if transpose:
         binary = binary.T
     segs = cv2.HoughLinesP(np.ascontiguousarray(binary), 1, np.pi / 360,
-                           threshold=int(0.6 * min_len), minLineLength=int(min_len), maxLineGap=5)
+                           threshold=int(0.6 * min_len), minLineLength=int(min_len),
+                           maxLineGap=HOUGH_GAP_PX)
     if segs is None:
         return np.zeros((0, 4))
     segs = segs.reshape(-1, 4).astype(np.float64)
@@ -260,8 +263,8 @@ def painted_lines(lines: list[ImageLine], image: np.ndarray, contrast: float | N
     by 0.1 of its contrast). ``smoothed``: the frame's :func:`.smooth_luminance` when already
     computed, oriented to the lines' ``polarity`` (``LineEvidence.gray``); for
     :data:`.EITHER_LINES` a line may be brighter or darker on both sides."""
-    if image.ndim == 2 or is_grey(image):
-        return list(lines)
+    if image.ndim == 2 or is_grey(image) or polarity == EDGE_LINES:
+        return list(lines)  # (an edge is no paint: its lines are all kept)
     contrast = LINE_SIDE_CONTRAST if contrast is None else contrast
     gray = smooth_luminance(image) if smoothed is None else smoothed
     if polarity != EITHER_LINES:

@@ -31,8 +31,9 @@ def to_gray(image: np.ndarray) -> np.ndarray:
 
 #: ``polarity`` of painted lines: brighter than the surface (white on wood, grass or clay),
 #: darker (dark lines on a light floor), or either (a floor of light and dark woods, each with
-#: lines of the other's tone)
-BRIGHT_LINES, DARK_LINES, EITHER_LINES = 1, -1, 0
+#: lines of the other's tone); or lines seen as the colour edges of the painted areas they
+#: bound (:mod:`.edges`)
+BRIGHT_LINES, DARK_LINES, EITHER_LINES, EDGE_LINES = 1, -1, 0, 2
 
 
 def oriented_gray(image: np.ndarray, polarity: int = BRIGHT_LINES) -> np.ndarray:
@@ -41,14 +42,15 @@ def oriented_gray(image: np.ndarray, polarity: int = BRIGHT_LINES) -> np.ndarray
 
 
 def oriented(gray: np.ndarray, polarity: int) -> np.ndarray:
-    """float32 grey levels as they are for :data:`BRIGHT_LINES` (and :data:`EITHER_LINES`),
+    """float32 grey levels as they are for :data:`BRIGHT_LINES` (and :data:`EITHER_LINES`,
+    :data:`EDGE_LINES`),
     turned over (``255 - gray``, a new array) for :data:`DARK_LINES`: the line detectors look
     for bright ridges, so dark lines are found as the bright ridges of the turned frame."""
     if polarity == DARK_LINES:
         return np.float32(255.0) - gray
-    if polarity not in (BRIGHT_LINES, EITHER_LINES):
-        raise ValueError(f"`polarity` must be {BRIGHT_LINES}, {DARK_LINES} or {EITHER_LINES}, "
-                         f"got {polarity!r}")
+    if polarity not in (BRIGHT_LINES, EITHER_LINES, EDGE_LINES):
+        raise ValueError(f"`polarity` must be {BRIGHT_LINES}, {DARK_LINES}, {EITHER_LINES} or "
+                         f"{EDGE_LINES}, got {polarity!r}")
     return gray
 
 

@@ -4,7 +4,8 @@ off-plane reference point, and Chen's five-point solve over all the points found
 ``calibrate_image`` runs, in order: line pixels and lines (:mod:`fivepoint_sports.detect`) on
 the playing surface of the frame's most common colour (when that gives no court, of the next
 colours; and when none does, the most common again for lines of either polarity: dark lines
-on a light floor where the court model says white, :func:`.line_polarities`), the court
+on a light floor where the court model says white, :func:`.line_polarities`; and last the
+colour edges of the painted areas the lines bound, :mod:`.detect.edges`), the court
 model's registration and its sub-pixel refinement against the line pixels
 (:mod:`fivepoint_sports.register`; when no surface fits, the first is looked at again:
 :data:`MAX_LOOKS`), the keypoints the image confirms, the off-plane points measured where the
@@ -24,8 +25,10 @@ import numpy as np
 
 from ..camera import Camera
 from ..courts.model import Court
+from ..detect.edges import edge_evidence
 from ..detect.ellipses import ImageEllipse, detect_ellipses
 from ..detect.lines import LOOKS, ImageLine, detect_lines
+from ..detect.pixels import EDGE_LINES
 from ..detect.references import fit_features, measure_reference_points, smoothed_gray
 from ..detect.ridge import LineEvidence, frame_ridge, line_evidence, line_polarities
 from ..detect.vanishing import court_families
@@ -159,10 +162,14 @@ def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLine
                options: _Fit, keep_debug: bool) -> FrameResult:
     """The frame's lines looked for with the polarity the court says first (bright lines on a
     darker floor for the bundled courts), then, when they give no court, lines of either
-    polarity (:func:`.line_polarities`) on the most common surface colour only."""
+    polarity (:func:`.line_polarities`) on the most common surface colour only, and last the
+    colour edges of the painted areas (:func:`.edge_evidence`: lines too thin or too faint to
+    show as ridges, along a key or a three-point area painted another tone; on
+    basketball_gasby 96 -> 102 of 137 frames calibrated, none wrong; never reached on the
+    other real sets, whose frames all fit before)."""
     model = model or model_lines(court)
     failed = []
-    for k, polarity in enumerate(line_polarities(court)):
+    for k, polarity in enumerate(line_polarities(court) + (EDGE_LINES,)):
         fit = _calibrate_polarity(image, court, pp, model, options, keep_debug, polarity,
                                   SURFACE_CANDIDATES if k == 0 else 1)
         if fit.ok:
@@ -176,8 +183,16 @@ def _calibrate_polarity(image: np.ndarray, court: Court, pp: np.ndarray, model: 
                         surfaces: int = SURFACE_CANDIDATES) -> FrameResult:
     """:func:`_calibrate` with lines of one ``polarity``: the first ``surfaces`` surface
     colours in turn, then the other looks."""
-    ridge = frame_ridge(image, polarity)  # the same for every surface
-    first_evidence = line_evidence(image, court, ridge=ridge, polarity=polarity)
+    if polarity == EDGE_LINES:
+        def evidence_of(rank: int) -> LineEvidence:
+            return edge_evidence(image, court, rank)
+    else:
+        ridge = frame_ridge(image, polarity)  # the same for every surface
+
+        def evidence_of(rank: int) -> LineEvidence:
+            return line_evidence(image, court, surface_rank=rank, ridge=ridge,
+                                 polarity=polarity)
+    first_evidence = evidence_of(0)
     first_lines = detect_lines(first_evidence)
     result = _calibrate_surface(image, first_evidence, court, pp, model, options,
                                 keep_debug, lines=first_lines)
@@ -186,8 +201,7 @@ def _calibrate_polarity(image: np.ndarray, court: Court, pp: np.ndarray, model: 
         # camera): the next ones, and the fit that the image confirms best
         fits = []
         for rank in range(1, surfaces):
-            evidence = line_evidence(image, court, surface_rank=rank, ridge=ridge,
-                                     polarity=polarity)
+            evidence = evidence_of(rank)
             if not evidence.field.any():
                 break  # no further surface colour
             fit = _calibrate_surface(image, evidence, court, pp, model, options,

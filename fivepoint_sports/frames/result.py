@@ -32,8 +32,9 @@ class FrameResult:
     of the camera from the line samples (:func:`.line_fit_std`: ``focal_px``, ``cam_x`` ..
     ``cam_z`` in m, ``pan_deg``, ``tilt_deg``, ``roll_deg``), empty when they cannot fix it;
     ``line_polarity`` whether the lines were found brighter (1) or darker (-1) than the floor,
-    or of either polarity (0) (``detect.pixels.BRIGHT_LINES`` / ``DARK_LINES`` /
-    ``EITHER_LINES``: what tracking looks for next); ``explained_fraction`` the share of the
+    or of either polarity (0), or seen as the colour edges of painted areas (2)
+    (``detect.pixels.BRIGHT_LINES`` / ``DARK_LINES`` / ``EITHER_LINES`` / ``EDGE_LINES``: what
+    tracking looks for next); ``explained_fraction`` the share of the
     frame's detected line pixels on and about the court that its projected lines explain
     (:func:`.explained_share`; for a tracked frame, that of its shot's cold start).
     """

@@ -20,7 +20,7 @@ import numpy as np
 
 from ..camera import Camera
 from ..courts.model import Court
-from ..detect.pixels import BRIGHT_LINES, EITHER_LINES, oriented, to_gray
+from ..detect.pixels import BRIGHT_LINES, EDGE_LINES, EITHER_LINES, oriented, to_gray
 from ..errors import DegenerateConfigurationError
 from ..register.matching import LineMatches, across, profile_peaks, project_samples
 from ..register.model import ModelLines, model_lines
@@ -80,16 +80,20 @@ def is_cut(previous: np.ndarray | None, current: np.ndarray) -> bool:
 
 
 def match_profiles(camera: Camera, gray: np.ndarray, model: ModelLines, search_px: float,
-                   either: bool = False) -> LineMatches:
+                   polarity: int = BRIGHT_LINES) -> LineMatches:
     """Model samples projected with ``camera``, each matched to the brightest thin ridge along
     its normal within ``search_px``: the grey profile's response ``g(o) - (g(o - 3) + g(o + 3))
-    / 2`` (its magnitude, for lines of ``either`` polarity), so that no full-frame detector is
-    needed."""
+    / 2`` (``gray`` oriented to the lines' ``polarity``; its magnitude for
+    :data:`.EITHER_LINES`), or, for lines seen as edges (:data:`.EDGE_LINES`), the steepest
+    step ``|g(o + 1) - g(o - 1)|``, so that no full-frame detector is needed."""
     inner = int(math.ceil(search_px))
     idx, uv, normal = project_samples(camera, model, gray.shape, inner + 3)
     prof = across(gray, uv, normal, inner + 3)
-    response = prof[:, 3:-3] - 0.5 * (prof[:, :-6] + prof[:, 6:])  # offsets -inner..inner
-    if either:
+    if polarity == EDGE_LINES:
+        response = np.abs(prof[:, 4:-2] - prof[:, 2:-4])
+    else:
+        response = prof[:, 3:-3] - 0.5 * (prof[:, :-6] + prof[:, 6:])  # offsets -inner..inner
+    if polarity == EITHER_LINES:
         response = np.abs(response)
     offset, peak, interior = profile_peaks(response)
     ok = interior & (peak >= MIN_PROFILE_CONTRAST)
@@ -99,15 +103,16 @@ def match_profiles(camera: Camera, gray: np.ndarray, model: ModelLines, search_p
 
 
 def track_frame(camera: Camera, gray: np.ndarray, model: ModelLines,
-                fixed_centre: np.ndarray | None = None, either: bool = False,
+                fixed_centre: np.ndarray | None = None, polarity: int = BRIGHT_LINES,
                 lens: LensPrior | None = None) -> tuple[Camera, LineMatches]:
     """The camera of this frame from the previous one: match, refine, narrow the search (lines
-    of ``either`` polarity: :func:`match_profiles`). The lens stays the previous camera's unless
-    ``lens`` frees k1 under that prior (freed on every frame, k1 trades with the focal length:
-    0.25 % median focal error on pinhole renders against 0.11 %)."""
-    matches = match_profiles(camera, gray, model, TRACK_SCHEDULE[0], either)
+    of that ``polarity`` in ``gray`` oriented to it: :func:`match_profiles`). The lens stays
+    the previous camera's unless ``lens`` frees k1 under that prior (freed on every frame, k1
+    trades with the focal length: 0.25 % median focal error on pinhole renders against
+    0.11 %)."""
+    matches = match_profiles(camera, gray, model, TRACK_SCHEDULE[0], polarity)
     for search in TRACK_SCHEDULE:
-        matches = match_profiles(camera, gray, model, search, either)
+        matches = match_profiles(camera, gray, model, search, polarity)
         if len(matches.world) < 12:
             break
         start = camera if fixed_centre is None else Camera(
@@ -116,7 +121,7 @@ def track_frame(camera: Camera, gray: np.ndarray, model: ModelLines,
         camera = refine_point_to_line(start, matches.world, matches.image, matches.normals,
                                       huber_px=1.5, max_iterations=6,
                                       fix_centre=fixed_centre is not None, lens=lens)
-    return camera, match_profiles(camera, gray, model, TRACK_SCHEDULE[-1], either)
+    return camera, match_profiles(camera, gray, model, TRACK_SCHEDULE[-1], polarity)
 
 
 @dataclass
@@ -190,7 +195,7 @@ class Tracker:
         self._camera, self._centres = cold.camera, [cold.camera.centre]
         self._polarity = cold.line_polarity
         matches = match_profiles(cold.camera, oriented(gray, self._polarity), self.model,
-                                 TRACK_SCHEDULE[-1], self._polarity == EITHER_LINES)
+                                 TRACK_SCHEDULE[-1], self._polarity)
         self._fractions = [len(matches.world) / max(matches.in_view, 1)]
         self._explained = cold.explained_fraction
         self._lens_std = _k1_std(cold.std)
@@ -216,7 +221,7 @@ class Tracker:
             prior = lens_prior(self._camera, gray.shape, self._camera.k1, TRACK_LENS_CORNER_PX)
         try:
             cam, matches = track_frame(self._camera, gray, self.model, self._fixed,
-                                       self._polarity == EITHER_LINES, prior)
+                                       self._polarity, prior)
         except (DegenerateConfigurationError, ValueError, np.linalg.LinAlgError, cv2.error):
             return None
         fraction = len(matches.world) / max(matches.in_view, 1)

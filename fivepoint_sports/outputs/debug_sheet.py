@@ -11,7 +11,7 @@ import numpy as np
 
 from ..camera import resized_points
 from ..courts.model import Court
-from ..detect.pixels import BRIGHT_LINES, DARK_LINES
+from ..detect.pixels import BRIGHT_LINES, DARK_LINES, EDGE_LINES
 from ..frames.result import FrameRecord, FrameResult
 from ..frames.working_size import to_working_size
 from ..media import is_video
@@ -86,7 +86,8 @@ def sheet_title(result: FrameResult) -> str:
         title += (f" f={cam.focal_px:.0f}px C=({cam.centre[0]:.1f},{cam.centre[1]:.1f},"
                   f"{cam.centre[2]:.1f}) rms={result.reproj_rms_px or 0:.2f}px")
     if result.ok and result.line_polarity != BRIGHT_LINES:
-        title += " dark lines" if result.line_polarity == DARK_LINES else " lines of either tone"
+        title += {DARK_LINES: " dark lines", EDGE_LINES: " lines seen as colour edges"}.get(
+            result.line_polarity, " lines of either tone")
     return title
 
 

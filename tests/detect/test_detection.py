@@ -570,7 +570,7 @@ def test_line_polarities_follow_the_court_model() -> None:
     painted = replace(court, line_colour=(30, 30, 30))
     assert line_polarities(painted) == (DARK_LINES, EITHER_LINES)
     with pytest.raises(ValueError, match="polarity"):
-        oriented_gray(np.zeros((8, 8), np.uint8), 2)
+        oriented_gray(np.zeros((8, 8), np.uint8), 3)
     gray = np.arange(6, dtype=np.float32).reshape(2, 3)
     assert np.array_equal(oriented(gray, DARK_LINES), 255 - gray)
     assert oriented(gray, BRIGHT_LINES) is gray

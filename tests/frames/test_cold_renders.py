@@ -11,7 +11,7 @@ from conftest import rotation_error_deg
 
 from fivepoint_sports import load_court
 from fivepoint_sports.courts.model import Court, Surface
-from fivepoint_sports.detect.pixels import DARK_LINES, EITHER_LINES
+from fivepoint_sports.detect.pixels import DARK_LINES, EDGE_LINES, EITHER_LINES
 from fivepoint_sports.frames.cold import calibrate_image
 from fivepoint_sports.frames.tracking import Tracker
 from fivepoint_sports.synth.camera_paths import broadcast_camera_path
@@ -157,3 +157,27 @@ def test_a_broadcast_lens_is_measured_and_the_focal_comes_back(sport: str, seed:
     # and a pinhole's frame keeps its pinhole
     image, _ = render_frame(court, path.cameras[0], (1280, 720), seed=seed)
     assert abs(calibrate_image(image, court).camera.k1) < 0.1 * truth.k1
+
+
+def test_lines_seen_only_as_the_edges_of_painted_areas() -> None:
+    # lines painted in the floor's own colour (invisible as lines) over a painted key, centre
+    # circle and surround: the court is found, and tracked, from the colour edges of its areas
+    # (a view of the centre circle and a key's corner, seed 6's frame 60, fits 4-6 % off in
+    # focal length: two areas' edges hold the camera less well than the lines would)
+    seed, frame = 2016, 12
+    court = load_court("basketball")
+    unseen = replace(court, line_colour=court.surfaces["maple"].playing)
+    path = broadcast_camera_path(unseen, frame + 3, seed=seed, cuts=False)
+    tracker = Tracker(court)
+    methods = []
+    for i in (frame, frame + 1, frame + 2):
+        truth = path.cameras[i]
+        image, _ = render_frame(unseen, truth, (1280, 720), seed=seed, time_s=i / path.fps)
+        result = tracker.step(image)
+        assert result.ok, (i, result.status)
+        assert result.line_polarity == EDGE_LINES
+        assert abs(result.camera.focal_px / truth.focal_px - 1) < 0.02
+        assert rotation_error_deg(result.camera.R, truth.R) < 1.0
+        methods.append(result.method)
+    assert methods[0] in ("homography", "five_point")
+    assert set(methods[1:]) <= {"tracked", "tracked_fixed"}
