@@ -52,6 +52,11 @@ What it measures (one table; every figure printed beside its target)
 * **Wrong court**: every 20th frame of each real set calibrated with courts of other sports
   (:data:`WRONG_COURTS`): how many come back ``ok`` (the target: none; ``--skip wrong-court``).
   The per-frame CSV gives each fit's matched and explained fractions, the self-checks' inputs.
+* **Confidence**: over the real sets' frames with a camera (``ok`` and ``uncertain``, each
+  judged right or wrong by its set's measure), the share right per bin of the ``confidence``
+  column, the wrong frames among those at ``MIN_CONFIDENCE`` or more (target: at most 1 %),
+  the right ones made uncertain, and the wrong-court cameras that reach it. The per-frame CSV
+  has each frame's ``confidence`` and ``wrong``.
 * **Time per frame** of ``calibrate_image`` (wall clock around the call), median and 90th
   percentile, per dataset, on one thread: ``OMP_NUM_THREADS``, ``OPENBLAS_NUM_THREADS``,
   ``MKL_NUM_THREADS`` and ``OPENCV_FOR_THREADS_NUM`` are set to 1 before numpy is imported and
@@ -119,6 +124,7 @@ from fivepoint_sports.camera import Camera, angle_difference_deg  # noqa: E402
 from fivepoint_sports.courts.loader import load_court  # noqa: E402
 from fivepoint_sports.courts.model import Court  # noqa: E402
 from fivepoint_sports.errors import DegenerateConfigurationError  # noqa: E402
+from fivepoint_sports.frames.result import CAMERA_STATUSES  # noqa: E402
 from fivepoint_sports.frames.working_size import to_working_size  # noqa: E402
 from fivepoint_sports.geometry import homography_dlt  # noqa: E402
 from fivepoint_sports.lab.evaluation import (  # noqa: E402
@@ -160,7 +166,8 @@ TARGETS = {
 
 CSV_FIELDS = (
     "dataset", "frame", "status", "error", "method", "time_ms", "n_points", "reproj_rms_px",
-    "matched_fraction", "explained_fraction",
+    "matched_fraction", "explained_fraction", "line_polarity", "std_focal_px", "width", "height",
+    "wrong", "confidence",
     "focal_px", "cam_x", "cam_y", "cam_z", "pan_deg", "tilt_deg", "roll_deg", "k1",
     "iou_part", "iou_whole", "iou_court", "iou_paint", "iou_three_point", "iou_centre_circle",
     "goal_in_view", "focal_rel_err", "position_err_m",
@@ -340,10 +347,17 @@ class FrameOutcome:
     region_iou: dict[str, float] = field(default_factory=dict)
     image_size: tuple[int, int] | None = None
     group: str = ""
+    confidence: float = float("nan")
 
     @property
     def ok(self) -> bool:
         return self.status == "ok"
+
+    @property
+    def has_camera(self) -> bool:
+        """``ok`` or ``uncertain`` with a camera or homography: what is scored (the tables'
+        figures are of the ``ok`` frames; the confidence table is of both)."""
+        return self.status in CAMERA_STATUSES and (self.H is not None or self.camera is not None)
 
 
 def calibrate(calib: Calibrator, image: np.ndarray | None, court: Court, truth: Truth
@@ -364,11 +378,13 @@ def calibrate(calib: Calibrator, image: np.ndarray | None, court: Court, truth: 
         ms = 1e3 * (time.perf_counter() - t0)
         return FrameOutcome(truth.dataset, truth.frame, f"error:{type(exc).__name__}", ms,
                             error=f"{type(exc).__name__}: {exc}"[:300])
-    if status == "ok" and H is None:
-        status = "ok_without_homography"
+    if status in CAMERA_STATUSES and H is None:
+        status = f"{status}_without_homography"
     out = FrameOutcome(truth.dataset, truth.frame, status, ms, result=res, goal_in_view=None)
-    if status == "ok":
+    if status in CAMERA_STATUSES:
         out.H, out.camera = np.asarray(H, dtype=float), cam
+        confidence = getattr(res, "confidence", None)
+        out.confidence = float("nan") if confidence is None else float(confidence)
     return out
 
 
@@ -585,7 +601,7 @@ def run_wc14(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome],
         out.goal_in_view = truth.goal_in_view
 
         def score(out: FrameOutcome = out, truth: Truth = truth) -> None:
-            if out.ok:
+            if out.has_camera:
                 out.iou_part = iou_part(truth.H, scored_view(out), truth.image_size, length,
                                         width)
                 out.iou_whole = iou_whole(truth.H, out.H, truth.image_size, length, width)
@@ -645,7 +661,7 @@ def run_point_set(calib: Calibrator, key: str, limit: int | None,
         out.image_size, out.group = truth.image_size, truth.group
 
         def score(out: FrameOutcome = out, truth: Truth = truth) -> None:
-            if out.ok:
+            if out.has_camera:
                 score_points(out, truth)
 
         safely(out, score)
@@ -710,7 +726,7 @@ def run_gasby(calib: Calibrator, limit: int | None, log: Callable[[FrameOutcome]
         out.image_size, out.group = truth.image_size, truth.group
 
         def score(out: FrameOutcome = out, truth: Truth = truth) -> None:
-            if out.ok and out.H is not None:
+            if out.has_camera and out.H is not None:
                 ground = pixels_on_ground(scored_view(out), truth.image_size)
                 out.region_iou = {k: region_iou(ground, inside[k], polys)
                                   for k, polys in truth.regions.items()}
@@ -771,6 +787,45 @@ def wrong_court_rows(outs: dict[str, list[FrameOutcome]]) -> list[Row]:
         rows.append(Row(f"wrong court: {key}", f"ok of {len(part)} (every "
                         f"{WRONG_COURT_EVERY}th frame as {courts})", f"{n_ok}", "0",
                         n_ok == 0))
+    return rows
+
+
+#: the confidence table's bins
+CONFIDENCE_BINS = (0.0, 0.1, 0.3, 0.5, 0.7, 0.9, 0.97, 1.0)
+
+
+def confidence_rows(outs: list[FrameOutcome], wrong_court: list[FrameOutcome]) -> list[Row]:
+    """How the ``confidence`` column is calibrated, over the real sets' frames with a camera
+    (``ok`` and ``uncertain``, each judged right or wrong by its set's measure,
+    :func:`is_wrong`): per confidence bin, the frames and the share right; the wrong frames
+    among those at :data:`.MIN_CONFIDENCE` or more (the target: at most 1 %); and the frames
+    given another sport's court (all wrong) that reach it."""
+    from fivepoint_sports.frames.confidence import MIN_CONFIDENCE
+
+    judged = [(o.confidence, is_wrong(o)) for o in outs if o.has_camera]
+    judged = [(p, w) for p, w in judged if w is not None and math.isfinite(p)]
+    cells = []
+    for lo, hi in zip(CONFIDENCE_BINS[:-1], CONFIDENCE_BINS[1:]):
+        part = [w for p, w in judged if lo <= p < hi or (hi == 1.0 and p == 1.0)]
+        right = f"{100 * (1 - sum(part) / len(part)):.0f} %" if part else "-"
+        cells.append(f"[{lo:g}, {hi:g}): {len(part)}, {right}")
+    name = f"confidence (real sets, {len(judged)} cameras)"
+    rows = [Row(name, "per bin: cameras, share right", "; ".join(cells))]
+    trusted = [w for p, w in judged if p >= MIN_CONFIDENCE]
+    share = sum(trusted) / len(trusted) if trusted else float("nan")
+    rows.append(Row(name, f"wrong among confidence >= {MIN_CONFIDENCE:g}",
+                    f"{sum(trusted)} of {len(trusted)} = {_pct(share, 2)} %", "<= 1 %",
+                    _check(share, 0.01, False) if trusted else None))
+    right = [p for p, w in judged if not w]
+    doubted = sum(p < MIN_CONFIDENCE for p in right)
+    rows.append(Row(name, f"right cameras under {MIN_CONFIDENCE:g} (uncertain)",
+                    f"{doubted} of {len(right)}"))
+    if wrong_court:
+        cams = [o for o in wrong_court if o.has_camera]
+        sure = sum(o.confidence >= MIN_CONFIDENCE for o in cams)
+        rows.append(Row("confidence, wrong court", f"cameras at >= {MIN_CONFIDENCE:g} (ok)",
+                        f"{sure} of {len(cams)} cameras ({len(wrong_court)} frames)", "0",
+                        sure == 0))
     return rows
 
 
@@ -878,6 +933,12 @@ class FrameCsv:
             "reproj_rms_px": getattr(res, "reproj_rms_px", ""),
             "matched_fraction": getattr(res, "matched_fraction", ""),
             "explained_fraction": getattr(res, "explained_fraction", ""),
+            "line_polarity": getattr(res, "line_polarity", ""),
+            "std_focal_px": (getattr(res, "std", None) or {}).get("focal_px", ""),
+            "width": o.image_size[0] if o.image_size else "",
+            "height": o.image_size[1] if o.image_size else "",
+            "wrong": "" if is_wrong(o) is None else int(is_wrong(o)),
+            "confidence": o.confidence,
             "iou_part": o.iou_part, "iou_whole": o.iou_whole,
             **{f"iou_{k}": v for k, v in o.region_iou.items()},
             "goal_in_view": "" if o.goal_in_view is None else int(o.goal_in_view),
@@ -1106,6 +1167,22 @@ def radial_points_row(name: str, outs: list[FrameOutcome]) -> Row:
                      "the half-diagonal)", "; ".join(text), "", None)
 
 
+def is_wrong(o: FrameOutcome) -> bool | None:
+    """Whether a frame reported ok (or uncertain, with a camera) is wrong by its set's
+    measure (WC14: IoU_part; point sets: the median point error; basketball: the court's IoU);
+    None where it has no camera or its set no measure."""
+    if o.camera is None and o.H is None:
+        return None
+    if o.dataset == "wc14" and o.iou_part is not None and math.isfinite(o.iou_part):
+        return o.iou_part < WC14_WRONG_IOU
+    if o.reproj_errors and o.image_size is not None:
+        return bool(np.median(o.reproj_errors) > WRONG_POINT_SHARE * math.hypot(*o.image_size))
+    court_iou = o.region_iou.get("court") if o.region_iou else None
+    if court_iou is not None and math.isfinite(court_iou):
+        return court_iou < GASBY_WRONG_IOU
+    return None
+
+
 def wrong_points_row(name: str, outs: list[FrameOutcome]) -> Row:
     """The frames reported ok whose points' median error exceeds :data:`WRONG_POINT_SHARE` of
     the image diagonal: a wrong camera the tool did not know was wrong."""
@@ -1258,6 +1335,8 @@ def main(argv: list[str] | None = None) -> int:
     csv_out = FrameCsv(args.out)
     rows: list[Row] = []
     timings: dict[str, float] = {}
+    real_outs: list[FrameOutcome] = []
+    wrong_court_outs: list[FrameOutcome] = []
     data = DATA.resolve()
     have_data = data.is_dir()
     try:
@@ -1270,6 +1349,7 @@ def main(argv: list[str] | None = None) -> int:
                 t0 = time.perf_counter()
                 outs = run_wc14(calib, args.limit, csv_out)
                 timings["wc14"] = time.perf_counter() - t0
+                real_outs += outs
                 rows += wc14_rows(f"WC14 ({len(outs)} frames)", outs, True)
                 truths = list(wc14_truths(args.limit))
                 rows.append(wc14_ceiling_row(f"WC14 ({len(outs)} frames)", truths))
@@ -1312,6 +1392,7 @@ def main(argv: list[str] | None = None) -> int:
                 t0 = time.perf_counter()
                 outs = run_point_set(calib, key, args.limit, csv_out)
                 timings[key] = time.perf_counter() - t0
+                real_outs += outs
                 rows += point_rows(key, outs)
             else:
                 notes.append(f"{POINT_SETS[key][0]}/annotations.json not found: skipped")
@@ -1328,6 +1409,7 @@ def main(argv: list[str] | None = None) -> int:
                 t0 = time.perf_counter()
                 outs = run_gasby(calib, args.limit, csv_out)
                 timings["gasby"] = time.perf_counter() - t0
+                real_outs += outs
                 euro = [o for o in outs if "EuroLeague" in o.group]
                 rest = [o for o in outs if "EuroLeague" not in o.group]
                 rows += gasby_rows(f"basketball_gasby ({len(outs)} frames)", outs)
@@ -1342,8 +1424,10 @@ def main(argv: list[str] | None = None) -> int:
                 notes.append("basketball_gasby/annotations.json not found: skipped")
         if have_data and "wrong-court" not in args.skip and not args.self_test:
             t0 = time.perf_counter()
-            rows += wrong_court_rows(run_wrong_courts(calib, args.limit, csv_out))
+            by_set = run_wrong_courts(calib, args.limit, csv_out)
+            rows += wrong_court_rows(by_set)
             timings["wrong court"] = time.perf_counter() - t0
+            wrong_court_outs = [o for part in by_set.values() for o in part]
         if "renders" not in args.skip:
             try:
                 import fivepoint_sports.synth.clip  # noqa: F401
@@ -1386,6 +1470,8 @@ def main(argv: list[str] | None = None) -> int:
             notes.append("hard floors: the indoor renders with two tones of wood, a saturated "
                          "out-of-bounds band, a logo across the centre line, another sport's "
                          "lines and the lights mirrored in the floor (render_clip(hard=True))")
+        if real_outs:
+            rows += confidence_rows(real_outs, wrong_court_outs)
     finally:
         csv_out.close()
     elapsed = time.perf_counter() - t_start

@@ -17,6 +17,7 @@ import numpy as np
 from ..courts.loader import load_court
 from ..courts.model import Court
 from ..frames.cold import calibrate_image
+from ..frames.confidence import MIN_CONFIDENCE
 from ..frames.result import FrameRecord, FrameResult
 from ..frames.tracking import Tracker, is_cut, shot_thumbnail
 from ..outputs.debug_sheet import debug_sheet_jpeg
@@ -32,14 +33,17 @@ def chunk_results(chunk: Chunk, court: Court, *, model: ModelLines | None = None
                   principal_point: np.ndarray | None = None, track: bool = True,
                   fix_position: bool = True, keep_debug: bool = False,
                   max_pixels: int = MAX_PIXELS, lens: bool = True, fps: float | None = None,
+                  min_confidence: float = MIN_CONFIDENCE,
                   ) -> Iterator[tuple[Frame, FrameResult | None]]:
     """The frames of a chunk not in ``chunk.skip``, each with its calibration (None for an input
     that could not be read, or is larger than ``max_pixels``: ``frame.error`` says why).
     Tracking (``track``) starts cold at the chunk's first frame; ``lens`` False: pinhole
     cameras (no k1 fitted). An image is the frame its position says (``chunk.indices``), at
-    ``frame / fps`` seconds given ``fps``."""
+    ``frame / fps`` seconds given ``fps``. A camera whose confidence is under
+    ``min_confidence`` is ``uncertain``."""
     model = model or model_lines(court)
-    tracker = Tracker(court, principal_point, fix_position, model, lens) if track else None
+    tracker = Tracker(court, principal_point, fix_position, model, lens,
+                      min_confidence) if track else None
     indices = chunk.indices or (0,) * len(chunk.sources)
     for source, file, position in zip(chunk.sources, chunk.files, indices):
         start = chunk.start if chunk.video else 0
@@ -62,7 +66,8 @@ def chunk_results(chunk: Chunk, court: Court, *, model: ModelLines | None = None
                     result = tracker.step(frame.image)
                 elif wanted:
                     result = calibrate_image(frame.image, court, principal_point, model=model,
-                                             lens=lens, keep_debug=keep_debug)
+                                             lens=lens, keep_debug=keep_debug,
+                                             min_confidence=min_confidence)
                 if wanted:
                     yield frame, result
         finally:
@@ -105,6 +110,7 @@ def calibrate_inputs(inputs: str | Path | Sequence[str | Path], court: Court | s
                      fix_position: bool = True, done: frozenset[tuple[str, int]] = frozenset(),
                      keep_debug: bool = False, chunk_frames: int | None = None,
                      lens: bool = True, fps: float | None = None,
+                     min_confidence: float = MIN_CONFIDENCE,
                      ) -> Iterator[tuple[Frame, FrameResult | None]]:
     """Every frame of the inputs with its calibration (None for an input that could not be
     read: ``frame.error`` says why), in order, as ``fivepoint calibrate`` does them::
@@ -118,13 +124,14 @@ def calibrate_inputs(inputs: str | Path | Sequence[str | Path], court: Court | s
     camera's position). Frames listed in ``done`` (source, index) are skipped, exactly those
     (see :func:`.plan_chunks`). With ``chunk_frames``, tracking restarts every that many
     frames, as in a parallel run with the same chunks (which then gives the same rows);
-    ``lens`` False gives pinhole cameras; a folder's images are at ``frame / fps`` seconds."""
+    ``lens`` False gives pinhole cameras; a folder's images are at ``frame / fps`` seconds; a
+    camera whose confidence is under ``min_confidence`` is ``uncertain``."""
     inputs, court = _named(inputs, court)
     model = model_lines(court)
     for chunk in plan_chunks(inputs, chunk_frames, done):
         yield from chunk_results(chunk, court, model=model, principal_point=principal_point,
                                  track=track, fix_position=fix_position, keep_debug=keep_debug,
-                                 lens=lens, fps=fps)
+                                 lens=lens, fps=fps, min_confidence=min_confidence)
 
 
 @dataclass(frozen=True)
@@ -133,8 +140,9 @@ class RunOptions:
     within each clip or folder of frames, ``fix_position`` once a shot's frames agree on it,
     ``debug_sheets``: every frame calibrated cold (no tracking), its debug sheet in its
     record, ``max_pixels``: a larger frame is not decoded (``too_large``), ``lens``: the
-    lens' k1 fitted (else pinhole cameras), and ``fps``: the frame rate of folders of frames
-    (their ``time_s``; None: no time)."""
+    lens' k1 fitted (else pinhole cameras), ``fps``: the frame rate of folders of frames
+    (their ``time_s``; None: no time), and ``min_confidence``: a camera less sure is
+    ``uncertain``."""
 
     principal_point: np.ndarray | None = None
     track: bool = True
@@ -143,6 +151,7 @@ class RunOptions:
     max_pixels: int = MAX_PIXELS
     lens: bool = True
     fps: float | None = None
+    min_confidence: float = MIN_CONFIDENCE
 
 
 def chunk_records(chunk: Chunk, court: Court, options: RunOptions = RunOptions(), *,
@@ -156,7 +165,7 @@ def chunk_records(chunk: Chunk, court: Court, options: RunOptions = RunOptions()
                                        fix_position=options.fix_position,
                                        keep_debug=options.debug_sheets,
                                        max_pixels=options.max_pixels, lens=options.lens,
-                                       fps=options.fps):
+                                       fps=options.fps, min_confidence=options.min_confidence):
         record = FrameRecord.of(frame, result)
         if options.debug_sheets and result is not None:
             record.debug_sheet = debug_sheet_jpeg(frame.image, result, court)

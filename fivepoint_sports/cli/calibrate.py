@@ -19,6 +19,7 @@ from ..batch.sources import MAX_PIXELS, expand_inputs
 from ..courts.loader import load_court
 from ..courts.model import Court
 from ..errors import CourtFileError
+from ..frames.confidence import MIN_CONFIDENCE
 from ..media import is_video
 from ..outputs.camera_csv import (
     CsvSink,
@@ -72,6 +73,8 @@ MaxPixels = Annotated[int, typer.Option(
     min=1, help="Skip larger frames undecoded (status too_large).", metavar="N")]
 Fps = Annotated[float | None, typer.Option(
     min=1e-3, max=1000.0, help="Frame rate of stills: time_s = frame / FPS.", metavar="FPS")]
+MinConfidence = Annotated[float, typer.Option(
+    min=0.0, max=1.0, help="A camera less sure than this is 'uncertain'.", metavar="P")]
 DebugDir = Annotated[Path | None, typer.Option(
     help="Write a debug sheet per frame (every frame cold).", file_okay=False, metavar="DIR")]
 PrincipalPoint = Annotated[str | None, typer.Option(
@@ -102,6 +105,7 @@ def calibrate(
     lens: Lens = True,
     max_pixels: MaxPixels = MAX_PIXELS,
     fps: Fps = None,
+    min_confidence: MinConfidence = MIN_CONFIDENCE,
     debug_dir: DebugDir = None,
     principal_point: PrincipalPoint = None,
     workers: Workers = 1,
@@ -147,8 +151,8 @@ def calibrate(
     chunks = plan_chunks(inputs, chunk_frames, done,
                          starts if track and debug_dir is None else None)
     runner = _runner(workers, scheduler, len(chunks)) if parallel else None
-    options = RunOptions(pp, track, fixed_position, debug_sheets=debug_dir is not None,
-                         max_pixels=max_pixels, lens=lens, fps=fps)
+    options = RunOptions(pp, track, fixed_position, debug_dir is not None, max_pixels, lens,
+                         fps, min_confidence)
     progress = _Progress(chunks, quiet)
     try:
         with ExitStack() as stack:

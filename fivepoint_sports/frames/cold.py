@@ -40,6 +40,7 @@ from ..register.search import Registration, canonical_camera, register_court
 from ..solve.covariance import line_sample_variance
 from ..solve.from_points import calibrate_points
 from ..solve.refine import refine_point_to_line
+from .confidence import MIN_CONFIDENCE, judged
 from .line_fit import confirmed_keypoints, fit_lens, line_fit_std, residual_rms
 from .result import FrameResult
 from .working_size import at_working_size, to_frame_pixels
@@ -55,6 +56,10 @@ SURFACE_CANDIDATES = 4
 #: right 0.58-0.99, wrong 0.50-0.53; VNL: right 0.655 or more, eight wrong 0.565-0.611, of
 #: which the prescreen later put most right; renders: right 0.86-0.97),
 MIN_MATCHED_FRACTION = 0.55
+#: a fit matching less than that, but this much, is kept as the frame's camera when no fit
+#: matches enough, for its :func:`.confidence` to judge (status ``ok`` or ``uncertain``): on
+#: basketball_gasby's EuroLeague frames, thin lines at 640 x 360 leave right fits 0.40-0.55
+MIN_SHORT_FRACTION = 0.40
 #: and at least this many did
 MIN_MATCHED = 40
 #: and the court it draws (inside its boundary lines) covers at least this share of the playing
@@ -112,7 +117,8 @@ def _check_image(image: Any) -> np.ndarray:
 
 def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None, *,
                     model: ModelLines | None = None, find_reference: bool = True,
-                    lens: bool = True, keep_debug: bool = False) -> FrameResult:
+                    lens: bool = True, keep_debug: bool = False,
+                    min_confidence: float = MIN_CONFIDENCE) -> FrameResult:
     """Calibrate one frame against ``court``.
 
     Parameters
@@ -130,6 +136,8 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
         False: a pinhole.
     keep_debug : bool
         Keep the intermediate evidence in ``result.debug`` (for drawing).
+    min_confidence : float
+        A camera whose :func:`.confidence` is under this is ``uncertain`` (kept, not trusted).
 
     A frame much smaller or larger than :data:`.WORKING_SIZE` is calibrated resized to it
     (:func:`.working_scale`); the result (camera, points, RMS) is in the frame's own pixels.
@@ -140,7 +148,8 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
     scale = 1.0  # (where the frame cannot even be resized, there is nothing to map back)
     try:
         image, pp, scale = at_working_size(image, principal_point)
-        result = _calibrate(image, court, pp, model, _Fit(find_reference, lens), keep_debug)
+        result = judged(_calibrate(image, court, pp, model, _Fit(find_reference, lens),
+                                   keep_debug), min_confidence)
     except (cv2.error, np.linalg.LinAlgError, FloatingPointError) as exc:
         # a numerical dead end in some corner of the search is a failed frame, not a crash
         result = FrameResult("error", debug={"error": f"{type(exc).__name__}: {exc}"})
@@ -175,6 +184,9 @@ def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLine
         if fit.ok:
             return fit
         failed.append(fit)
+    short = [fit for fit in failed if fit.has_camera]
+    if short:  # no fit matched enough: the best of those that matched less
+        return max(short, key=lambda fit: fit.matched_fraction)
     return failed[0]  # why the court's own polarity failed is what a failed frame reports
 
 
@@ -194,8 +206,9 @@ def _calibrate_polarity(image: np.ndarray, court: Court, pp: np.ndarray, model: 
                                  polarity=polarity)
     first_evidence = evidence_of(0)
     first_lines = detect_lines(first_evidence)
-    result = _calibrate_surface(image, first_evidence, court, pp, model, options,
-                                keep_debug, lines=first_lines)
+    first = result = _calibrate_surface(image, first_evidence, court, pp, model, options,
+                                        keep_debug, lines=first_lines)
+    short = [first] if first.has_camera else []
     if not result.ok:
         # the most common smooth colour need not be the court's (a hall floor in front of a side
         # camera): the next ones, and the fit that the image confirms best
@@ -206,21 +219,24 @@ def _calibrate_polarity(image: np.ndarray, court: Court, pp: np.ndarray, model: 
                 break  # no further surface colour
             fit = _calibrate_surface(image, evidence, court, pp, model, options,
                                      keep_debug)
-            if fit.ok:
-                fits.append(fit)
+            (fits if fit.ok else short if fit.has_camera else []).append(fit)
         if fits:
             result = max(fits, key=lambda fit: fit.matched_fraction)
     # another look at a court whose line was lost, not at texture (a crowd, a close-up), whose
     # line pixels the lines hardly explain
     share = sum(ln.support for ln in first_lines) / max(int(first_evidence.pixels.sum()), 1)
-    looks = min(MAX_LOOKS, len(LOOKS)) if result.status == "no_fit" and \
-        share >= MIN_LINE_SHARE else 1
+    looks = min(MAX_LOOKS, len(LOOKS)) if not result.ok and first.status in (
+        "no_fit", "uncertain") and share >= MIN_LINE_SHARE else 1
     for look in range(1, looks):
         fit = _calibrate_surface(image, first_evidence, court, pp, model, options,
                                  keep_debug, look)
         if fit.ok:
             result = fit
             break
+        if fit.has_camera:
+            short.append(fit)
+    if not result.ok and short:
+        result = max(short, key=lambda fit: fit.matched_fraction)
     return result
 
 
@@ -251,15 +267,17 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
         return done(FrameResult("no_court" if len(lines) < 3 else "no_fit"))
     gray = smoothed_gray(image)
     reg, fraction = _registered(evidence, families, court, pp, model, ellipses, gray)
-    if reg is None and ellipses and MAX_ELLIPSES > 1:
+    if (reg is None or fraction < MIN_MATCHED_FRACTION) and ellipses and MAX_ELLIPSES > 1:
         # the first circle may show without the line it needs (the centre circle without the
         # halfway line): the next ones too (a penalty arc on the penalty area's front)
         more = detect_ellipses(evidence, lines, MAX_ELLIPSES, found=ellipses)
         if len(more) > len(ellipses):
-            ellipses = more
-            if keep_debug:
-                debug["ellipses"] = ellipses
-            reg, fraction = _registered(evidence, families, court, pp, model, ellipses, gray)
+            again, fraction_again = _registered(evidence, families, court, pp, model, more,
+                                                gray)
+            if reg is None or (again is not None and fraction_again > fraction):
+                reg, fraction, ellipses = again, fraction_again, more
+                if keep_debug:
+                    debug["ellipses"] = ellipses
     if reg is None:
         return done(FrameResult("no_fit", matched_fraction=fraction))
     floor = ridge_floor(evidence)
@@ -285,7 +303,8 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
         debug["matches"] = matches
     line_px = np.concatenate([ln.pixels for ln in lines] or [np.zeros((0, 2))])
     explained = explained_share(camera, court, np.round(line_px), evidence.shape)
-    return done(FrameResult("ok", camera, method, keypoints, refs, residual_rms(camera, matches),
+    status = "ok" if fraction >= MIN_MATCHED_FRACTION else "uncertain"  # (short: a fallback)
+    return done(FrameResult(status, camera, method, keypoints, refs, residual_rms(camera, matches),
                             fraction, std=line_fit_std(camera, matches, lens=options.lens),
                             line_polarity=evidence.polarity, explained_fraction=explained))
 
@@ -294,7 +313,8 @@ def _registered(evidence: LineEvidence, families: tuple[list[ImageLine], list[Im
                 court: Court, pp: np.ndarray, model: ModelLines, ellipses: list[ImageEllipse],
                 gray: np.ndarray) -> tuple[Registration | None, float]:
     """The best registration (:func:`.register_court`, then :func:`_confirmed_by_objects`) and
-    its matched fraction; None if it matches too little of the court in view or its court
+    its matched fraction; None if it matches too little of the court in view (under
+    :data:`MIN_SHORT_FRACTION`: the caller tells a short fit from a whole) or its court
     covers too little of the playing surface (:data:`MIN_COURT_COVERAGE`)."""
     candidates = register_court(evidence, families, court, pp, model, ellipses=ellipses)
     if not candidates:
@@ -302,7 +322,7 @@ def _registered(evidence: LineEvidence, families: tuple[list[ImageLine], list[Im
     reg = _confirmed_by_objects(candidates, gray, court) if court.objects else candidates[0]
     matched = len(reg.matches.world)
     fraction = matched / max(reg.matches.in_view, 1)
-    if matched < MIN_MATCHED or fraction < MIN_MATCHED_FRACTION:
+    if matched < MIN_MATCHED or fraction < MIN_SHORT_FRACTION:
         return None, fraction
     coverage = surface_agreement(reg.camera.homography[None], evidence, court, grid=18,
                                  margin=0.0)[0]

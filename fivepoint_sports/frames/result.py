@@ -18,14 +18,19 @@ if TYPE_CHECKING:  # a batch's frame is only read here: frames does not depend o
 #: the ``method`` of a frame the tracker carried from the frame before (``tracked_fixed``: at
 #: its shot's fixed position); any other row's frame was calibrated cold
 TRACKED_METHODS = ("tracked", "tracked_fixed")
+#: the statuses of a frame with a camera: ``ok``, and ``uncertain``, a camera the tool does not
+#: trust (its ``confidence`` under the run's minimum, :mod:`.confidence`); every other status
+#: says why a frame has none
+CAMERA_STATUSES = ("ok", "uncertain")
 
 
 @dataclass
 class FrameResult:
     """The calibration of one frame.
 
-    ``status`` is ``ok`` or why not (``no_court``: no court lines; ``no_fit``: no court model
-    explains them; ``bad_image``); ``method`` ``five_point`` (an off-plane point was measured) or
+    ``status`` is ``ok``, ``uncertain`` (a camera not to be trusted) or why there is none
+    (``no_court``: no court lines; ``no_fit``: no court model explains them;
+    ``bad_image``); ``method`` ``five_point`` (an off-plane point was measured) or
     ``homography`` (ground lines only); ``keypoints`` and ``reference_points`` are the named
     ground and off-plane points found (pixels); ``reproj_rms_px`` the RMS distance of the
     matched line samples (and points) to the image evidence; ``std`` the standard deviations
@@ -36,7 +41,9 @@ class FrameResult:
     (``detect.pixels.BRIGHT_LINES`` / ``DARK_LINES`` / ``EITHER_LINES`` / ``EDGE_LINES``: what
     tracking looks for next); ``explained_fraction`` the share of the
     frame's detected line pixels on and about the court that its projected lines explain
-    (:func:`.explained_share`; for a tracked frame, that of its shot's cold start).
+    (:func:`.explained_share`; for a tracked frame, that of its shot's cold start);
+    ``confidence`` the probability (0-1) that the camera is right (:func:`.confidence`; None
+    without a camera).
     """
 
     status: str
@@ -51,10 +58,16 @@ class FrameResult:
     std: dict[str, float] = field(default_factory=dict)
     line_polarity: int = 1
     explained_fraction: float | None = None
+    confidence: float | None = None
 
     @property
     def ok(self) -> bool:
         return self.status == "ok"
+
+    @property
+    def has_camera(self) -> bool:
+        """``ok`` or ``uncertain``: a camera, trusted or not."""
+        return self.status in CAMERA_STATUSES and self.camera is not None
 
     @property
     def n_points(self) -> int:
@@ -88,6 +101,7 @@ class FrameRecord:
     image_size: tuple[int, int] | None = None
     std: dict[str, float] = field(default_factory=dict)
     debug_sheet: bytes | None = field(default=None, repr=False)
+    confidence: float | None = None
 
     @classmethod
     def of(cls, frame: Frame, result: FrameResult | None) -> FrameRecord:
@@ -99,4 +113,5 @@ class FrameRecord:
                    result.method, result.reproj_rms_px, result.n_points,
                    round(result.matched_fraction, 4), round(1e3 * result.time_s, 1),
                    dict(result.keypoints), dict(result.reference_points), size,
-                   dict(result.std))
+                   dict(result.std), confidence=None if result.confidence is None else
+                   round(result.confidence, 4))

@@ -26,6 +26,7 @@ from ..register.matching import LineMatches, across, profile_peaks, project_samp
 from ..register.model import ModelLines, model_lines
 from ..solve.refine import LensPrior, refine_point_to_line
 from .cold import calibrate_image
+from .confidence import MIN_CONFIDENCE
 from .line_fit import confirmed_keypoints, lens_prior, line_fit_std, residual_rms
 from .result import TRACKED_METHODS, FrameResult
 from .working_size import at_working_size, to_frame_pixels
@@ -132,7 +133,8 @@ class Tracker:
     ``five_point`` / ``homography`` (cold), ``tracked`` or ``tracked_fixed`` (the shot's fixed
     position). ``shot`` counts the cuts seen. A shot's lens is its cold start's while the zoom
     holds and is fitted again as the zoom moves (:data:`LENS_REFIT_ZOOM`; ``lens`` False: a
-    pinhole, no k1 fitted).
+    pinhole, no k1 fitted). A shot starts from a cold fit whose confidence reaches
+    ``min_confidence`` (an ``ok`` one), and its tracked frames carry that confidence.
     """
 
     court: Court
@@ -140,6 +142,7 @@ class Tracker:
     fix_position: bool = True
     model: ModelLines | None = None
     lens: bool = True
+    min_confidence: float = MIN_CONFIDENCE
     shot: int = 0
     _camera: Camera | None = field(default=None, repr=False)
     _thumb: np.ndarray | None = field(default=None, repr=False)
@@ -150,6 +153,7 @@ class Tracker:
     _polarity: int = field(default=BRIGHT_LINES, repr=False)  # of the shot's lines
     _fractions: list[float] = field(default_factory=list, repr=False)  # the shot's, in order
     _explained: float | None = field(default=None, repr=False)  # the cold start's
+    _confidence: float | None = field(default=None, repr=False)  # the cold start's
     _lens_std: dict[str, float] = field(default_factory=dict, repr=False)  # of the last fit
     _lens_focal: float = field(default=0.0, repr=False)  # the focal length k1 was fitted at
 
@@ -183,7 +187,8 @@ class Tracker:
         return result
 
     def _cold(self, image: np.ndarray, gray: np.ndarray) -> FrameResult:
-        result = calibrate_image(image, self.court, self._pp, model=self.model, lens=self.lens)
+        result = calibrate_image(image, self.court, self._pp, model=self.model, lens=self.lens,
+                                 min_confidence=self.min_confidence)
         self._since_check = 0
         if result.ok:
             self._start(result, gray)
@@ -198,13 +203,15 @@ class Tracker:
                                  TRACK_SCHEDULE[-1], self._polarity)
         self._fractions = [len(matches.world) / max(matches.in_view, 1)]
         self._explained = cold.explained_fraction
+        self._confidence = cold.confidence
         self._lens_std = _k1_std(cold.std)
         self._lens_focal = cold.camera.focal_px
 
     def _recheck(self, image: np.ndarray, gray: np.ndarray, tracked: FrameResult) -> FrameResult:
         """Detect afresh; keep the track unless the detection explains the lines clearly better
         (then the track restarts from it)."""
-        cold = calibrate_image(image, self.court, self._pp, model=self.model, lens=self.lens)
+        cold = calibrate_image(image, self.court, self._pp, model=self.model, lens=self.lens,
+                               min_confidence=self.min_confidence)
         self._since_check = 0
         if cold.ok and cold.matched_fraction > tracked.matched_fraction + 0.1:
             self._reset()
@@ -249,4 +256,4 @@ class Tracker:
         return FrameResult("ok", cam, method, keypoints, {}, rms, fraction,
                            std={**line_fit_std(cam, matches), **self._lens_std},
                            line_polarity=self._polarity,
-                           explained_fraction=self._explained)
+                           explained_fraction=self._explained, confidence=self._confidence)

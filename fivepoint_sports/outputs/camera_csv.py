@@ -20,7 +20,7 @@ from typing import IO, TYPE_CHECKING, Any
 import numpy as np
 
 from ..camera import Camera
-from ..frames.result import TRACKED_METHODS
+from ..frames.result import CAMERA_STATUSES, TRACKED_METHODS
 from ..solve.covariance import STD_NAMES
 
 if TYPE_CHECKING:  # a record is only read here
@@ -43,7 +43,7 @@ STD_COLUMNS = tuple(f"std_{name}" for name in STD_NAMES)
 LENS_COLUMNS = ("k1", "k2")
 #: the columns a calibration run writes after :data:`CSV_COLUMNS`, in CONVENTIONS.md's order
 RUN_COLUMNS = ("method", "matched_fraction", "time_ms", *STD_COLUMNS, "width", "height",
-               *LENS_COLUMNS, "std_k1")
+               *LENS_COLUMNS, "std_k1", "confidence")
 
 
 def _fmt(value: Any) -> str:
@@ -71,8 +71,9 @@ def camera_fields(camera: Camera) -> dict[str, float]:
 
 
 def camera_from_row(row: Mapping[str, str]) -> Camera | None:
-    """The camera of a CSV row (None where ``status`` is not ``ok``), with its lens where the
-    row has ``k1``, ``k2`` (a pinhole where not)."""
+    """The camera of a CSV row (None where ``status`` is not ``ok``: an ``uncertain`` row's
+    camera is not one to map with), with its lens where the row has ``k1``, ``k2`` (a pinhole
+    where not)."""
     if row.get("status") != "ok":
         return None
     f = float(row["focal_px"])
@@ -124,12 +125,13 @@ class CameraCsvWriter:
 
     def write(self, *, source: str, frame: int, time_s: float | None = None,
               status: str = "ok", camera: Camera | None = None, **extra: Any) -> None:
-        """One row; ``camera`` fills the numeric fields when ``status`` is ``ok``."""
+        """One row; ``camera`` fills the numeric fields when ``status`` is ``ok`` or
+        ``uncertain`` (:data:`.CAMERA_STATUSES`)."""
         if self._writer is None:
             raise RuntimeError("use CameraCsvWriter as a context manager")
         row: dict[str, Any] = {"source": source, "frame": frame, "time_s": time_s,
                                "status": status}
-        if status == "ok" and camera is not None:
+        if status in CAMERA_STATUSES and camera is not None:
             row.update(camera_fields(camera))
         else:
             extra = {k: v for k, v in extra.items() if k not in CSV_COLUMNS}
@@ -250,7 +252,7 @@ def record_fields(record: FrameRecord) -> dict[str, Any]:
             "reproj_rms_px": record.reproj_rms_px, "n_points": record.n_points,
             "method": record.method, "matched_fraction": record.matched_fraction,
             "time_ms": record.time_ms, **{f"std_{k}": v for k, v in record.std.items()},
-            **image_size_fields(record.image_size)}
+            **image_size_fields(record.image_size), "confidence": record.confidence}
 
 
 def image_size_fields(size: tuple[int, int] | None) -> dict[str, int]:

@@ -10,7 +10,7 @@ import cv2
 import numpy as np
 
 from ..courts.model import Court
-from ..frames.result import FrameRecord
+from ..frames.result import CAMERA_STATUSES, FrameRecord
 from .drawn_court import court_polylines, draw_court
 
 #: BGR: the court of a calibrated frame, and the corner's text
@@ -26,11 +26,12 @@ def overlay_frame(image: np.ndarray, record: FrameRecord, court: Court,
     left, its file, frame, status and method."""
     out = image.copy() if image.ndim == 3 else cv2.cvtColor(image, cv2.COLOR_GRAY2BGR)
     ok = record.status == "ok" and record.camera is not None
-    if ok:
+    if record.status in CAMERA_STATUSES and record.camera is not None:  # uncertain ones too
         draw_court(out, record.camera, court, OVERLAY_COURT_BGR,
                    thickness=max(1, round(out.shape[1] / 640)), polylines=polylines)
     text = f"{Path(record.source).name} {record.frame}  {record.status}"
-    text += f" ({record.method})" if ok and record.method else ""
+    text += f" ({record.method})" if record.camera is not None and record.method else ""
+    text += f" {record.confidence:.2f}" if record.confidence is not None else ""
     scale = out.shape[1] / 1600
     origin = (int(12 * scale) + 4, int(36 * scale) + 4)
     for colour, width in (((0, 0, 0), 4), (STATUS_OK_BGR if ok else STATUS_FAILED_BGR, 1)):

@@ -61,6 +61,7 @@ import rerun.blueprint as rrb
 
 from ..camera import Camera
 from ..courts.model import Court
+from ..frames.result import CAMERA_STATUSES
 from .construction import chen_geometry, ground_footprint, predicted_reference, segment_through
 from .drawn_court import object_polylines, project_polylines
 from .viewer import grpc_url, port_open, stop_process_group, wait_for_port
@@ -377,7 +378,8 @@ class Recording:
         :class:`~fivepoint_sports.frames.result.FrameResult` or ``FrameRecord`` (anything with
         their ``status``, ``camera``, ``keypoints``, ``reference_points`` and ``reproj_rms_px``,
         and optionally ``std``), or ``None``.
-        A frame is drawn as calibrated when its status is ``ok`` and it has a camera; otherwise
+        A frame is drawn as calibrated when its status is ``ok`` or ``uncertain`` and it has a
+        camera (its status line says which); otherwise
         only the image (and the status) is logged and the per-frame geometry is cleared.
         ``image_size`` (w, h) is only needed without an image (default: twice the principal
         point).
@@ -398,11 +400,11 @@ class Recording:
 
         status = "none" if result is None else str(getattr(result, "status", "none"))
         camera: Camera | None = getattr(result, "camera", None)
-        ok = status == "ok" and camera is not None
+        ok = status in CAMERA_STATUSES and camera is not None  # uncertain ones drawn too
         rec.log(STATUS, rr.TextLog(f"{label or f'frame {index}'}: {status}"
                                    + (f" ({result.method})" if ok and getattr(result, "method", "")
                                       else ""),
-                                   level="INFO" if ok else "WARN"))
+                                   level="INFO" if status == "ok" else "WARN"))
 
         encoded = None
         if image is not None:

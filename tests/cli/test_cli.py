@@ -464,3 +464,23 @@ def test_a_warning_of_the_tool_is_one_line_of_its_own(tmp_path: Path) -> None:
     assert done.stderr.strip().splitlines() == [
         f"warning: rerun: cannot spawn a viewer (the `rerun` command is not on PATH); "
         f"recording to {tmp_path / 'c.rrd'} only"], done.stderr
+
+
+def test_a_camera_under_the_minimum_confidence_is_uncertain_and_kept(tmp_path: Path) -> None:
+    out, rrd = tmp_path / "c.csv", tmp_path / "c.rrd"
+    result = runner.invoke(app, ["calibrate", str(SAMPLE_FRAME), "--court", "soccer", "--csv",
+                                 str(out), "--rrd", str(rrd), "--min-confidence", "1"])
+    assert result.exit_code == 0, result.output
+    assert "uncertain: 1" in result.output
+    row = read_camera_csv(out)[0]
+    assert row["status"] == "uncertain"
+    assert float(row["focal_px"]) > 0 and float(row["h33"]) == 1.0  # the camera is kept
+    assert 0.97 < float(row["confidence"]) < 1.0
+    assert rrd.stat().st_size > 0
+    sure = tmp_path / "d.csv"
+    assert runner.invoke(app, ["calibrate", str(SAMPLE_FRAME), "--court", "soccer", "--csv",
+                               str(sure)]).exit_code == 0
+    assert read_camera_csv(sure)[0]["status"] == "ok"
+    bad = runner.invoke(app, ["calibrate", str(SAMPLE_FRAME), "--court", "soccer", "--csv",
+                              str(tmp_path / "e.csv"), "--min-confidence", "2"])
+    assert bad.exit_code == 2 and "Traceback" not in bad.output

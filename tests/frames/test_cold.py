@@ -226,7 +226,8 @@ def test_a_centre_court_basketball_view_is_calibrated_from_its_circles(
     df, dc, dr = _errors(result.camera, truth)
     assert df < 0.005 and dr < 0.1 and dc < 0.005 * np.linalg.norm(truth.centre)
     monkeypatch.setattr(search, "arc_line_hypotheses", lambda *args: np.zeros((0, 3, 3)))
-    assert calibrate_image(img, court).status == "no_fit"
+    # (what is left matches too little to be trusted: no camera, or an uncertain one)
+    assert calibrate_image(img, court).status in ("no_fit", "uncertain")
 
 
 @pytest.mark.parametrize("scale", [0.75, 1.5])

@@ -1,0 +1,66 @@
+"""How far a camera is trusted: ``confidence`` and the ``uncertain`` status (frames.confidence)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import cv2
+import numpy as np
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from fivepoint_sports import load_court
+from fivepoint_sports.camera import Camera
+from fivepoint_sports.frames.cold import calibrate_image
+from fivepoint_sports.frames.confidence import MIN_CONFIDENCE, confidence, judged
+from fivepoint_sports.frames.result import FrameResult
+
+SAMPLES = Path(__file__).resolve().parents[2] / "samples"
+share = st.floats(0.0, 1.0)
+
+
+@settings(max_examples=200, deadline=None)
+@given(share, share, st.floats(1e-4, 1.0), st.floats(0.01, 0.5))
+def test_confidence_grows_with_what_the_image_confirms(matched: float, explained: float,
+                                                        focal_std: float, step: float) -> None:
+    p = confidence(matched, explained, focal_std)
+    assert 0.0 <= p <= 1.0
+    assert confidence(min(matched + step, 1.0), explained, focal_std) >= p
+    assert confidence(matched, min(explained + step, 1.0), focal_std) >= p
+    assert confidence(matched, explained, focal_std * (1 + step)) <= p
+
+
+def test_the_fits_a_broadcast_gives_and_those_it_does_not() -> None:
+    # a whole court confirmed with a well-fixed focal length, and the matched and explained
+    # shares of the wrong fits seen on the real sets (their medians, 0.57 and 0.48)
+    assert confidence(0.9, 0.75, 0.02) > 0.97
+    assert confidence(0.57, 0.48, 0.035) < MIN_CONFIDENCE
+    # what is not known counts against: no explained share, no focal error bar
+    assert confidence(0.9, None, None) < confidence(0.9, 0.75, 0.02)
+
+
+def test_judged_keeps_the_camera_and_says_whether_to_trust_it() -> None:
+    camera = Camera.look_at([0.0, -20.0, 8.0], [0.0, 0.0, 0.0], 1500.0, [640.0, 360.0])
+    fit = FrameResult("ok", camera, "homography", matched_fraction=0.6, explained_fraction=0.4,
+                      std={"focal_px": 60.0})
+    doubted = judged(fit)
+    assert doubted.status == "uncertain" and doubted.camera is camera
+    assert doubted.confidence == confidence(0.6, 0.4, 0.04) < MIN_CONFIDENCE
+    assert judged(fit, min_confidence=0.0).status == "ok"
+    # a short fit the search kept is judged the same way
+    short = FrameResult("uncertain", camera, "homography", matched_fraction=0.5,
+                        explained_fraction=0.95, std={"focal_px": 15.0})
+    assert judged(short).status == "ok"
+    none = FrameResult("no_fit", matched_fraction=0.3)
+    assert judged(none) is none and none.confidence is None
+
+
+def test_a_calibrated_sample_is_sure_and_a_demanding_minimum_makes_it_uncertain() -> None:
+    image = cv2.imread(str(SAMPLES / "tennis_frame.jpg"))
+    court = load_court("tennis")
+    result = calibrate_image(image, court)
+    assert result.ok and result.confidence > 0.97
+    doubted = calibrate_image(image, court, min_confidence=0.9999)
+    assert doubted.status == "uncertain" and not doubted.ok and doubted.has_camera
+    assert np.allclose(doubted.camera.homography / doubted.camera.homography[2, 2],
+                       result.camera.homography / result.camera.homography[2, 2])
