@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import cv2
@@ -20,7 +21,7 @@ import numpy as np
 
 from ..camera import Camera
 from ..courts.model import Court
-from ..detect.pixels import BRIGHT_LINES, EDGE_LINES, EITHER_LINES, oriented, to_gray
+from ..detect.pixels import BRIGHT_LINES, EDGE_LINES, EITHER_LINES, oriented
 from ..errors import DegenerateConfigurationError
 from ..register.matching import LineMatches, across, profile_peaks, project_samples
 from ..register.model import ModelLines, model_lines
@@ -29,7 +30,7 @@ from .cold import calibrate_image
 from .confidence import MIN_CONFIDENCE
 from .line_fit import confirmed_keypoints, lens_prior, line_fit_std, residual_rms
 from .result import TRACKED_METHODS, FrameResult
-from .working_size import at_working_size, to_frame_pixels
+from .working_size import at_working_size, to_frame_pixels, to_working_size
 
 #: searches (px) of the tracking refinement, wide to narrow
 TRACK_SCHEDULE = (10.0, 5.0, 3.0)
@@ -64,10 +65,33 @@ def _thumbnail(gray: np.ndarray) -> np.ndarray:
     return cv2.resize(gray, (64, 36), interpolation=cv2.INTER_AREA).astype(np.float32)
 
 
+def _working_gray(image: np.ndarray, principal_point: np.ndarray | None = None
+                  ) -> tuple[np.ndarray, np.ndarray, float]:
+    """The frame's float32 grey levels at the working size (:func:`.at_working_size`), its
+    principal point there and the scale: the grey frame resized (a third of the colour
+    frame's resizing, 6 of 10 ms a 1080p frame)."""
+    gray = image if image.ndim == 2 else cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
+    gray, pp, scale = at_working_size(gray, principal_point)
+    return gray.astype(np.float32), pp, scale
+
+
+class _Lazy:
+    """A value computed on first use (the colour frame at the working size, which only a cold
+    detection needs)."""
+
+    def __init__(self, make: Callable[[], np.ndarray]) -> None:
+        self._make, self._value = make, None
+
+    def __call__(self) -> np.ndarray:
+        if self._value is None:
+            self._value = self._make()
+        return self._value
+
+
 def shot_thumbnail(image: np.ndarray) -> np.ndarray:
     """The thumbnail of a frame that the cut test compares (:func:`is_cut`), as
     :meth:`Tracker.step` makes it: grey, at the working size, 64 x 36."""
-    return _thumbnail(to_gray(at_working_size(image)[0]))
+    return _thumbnail(_working_gray(image)[0])
 
 
 def _k1_std(std: dict[str, float]) -> dict[str, float]:
@@ -162,9 +186,10 @@ class Tracker:
 
     def step(self, image: np.ndarray) -> FrameResult:
         t0 = time.perf_counter()
-        # tracked at the size the cold detector works at (its search distances are pixels)
-        image, self._pp, scale = at_working_size(image, self.principal_point)
-        gray = to_gray(image)
+        # tracked at the size the cold detector works at (its search distances are pixels); the
+        # colour frame is resized only for a cold detection
+        gray, self._pp, scale = _working_gray(image, self.principal_point)
+        colour = _Lazy(lambda: image if scale == 1.0 else to_working_size(image, scale))
         thumb = _thumbnail(gray)
         cut = is_cut(self._thumb, thumb)
         self._thumb = thumb
@@ -174,13 +199,13 @@ class Tracker:
         result = None
         if self._camera is not None:
             # the lines as the cold fit found them
-            result = self._track(oriented(gray, self._polarity), image.shape[1], image.shape[0])
+            result = self._track(oriented(gray, self._polarity), gray.shape[1], gray.shape[0])
             self._since_check += 1
             if result is not None and self._since_check >= RECHECK_EVERY:
-                result = self._recheck(image, gray, result)
+                result = self._recheck(colour(), gray, result)
         if result is None:
             self._reset()
-            result = self._cold(image, gray)
+            result = self._cold(colour(), gray)
         if scale != 1.0:
             to_frame_pixels(result, scale)
         result.time_s = time.perf_counter() - t0
