@@ -167,7 +167,7 @@ TARGETS = {
 CSV_FIELDS = (
     "dataset", "frame", "status", "error", "method", "time_ms", "n_points", "reproj_rms_px",
     "matched_fraction", "explained_fraction", "line_polarity", "std_focal_px", "width", "height",
-    "wrong", "confidence",
+    "wrong", "confidence", "check_lines_confirmed", "check_rival_ratio",
     "focal_px", "cam_x", "cam_y", "cam_z", "pan_deg", "tilt_deg", "roll_deg", "k1",
     "iou_part", "iou_whole", "iou_court", "iou_paint", "iou_three_point", "iou_centre_circle",
     "goal_in_view", "focal_rel_err", "position_err_m",
@@ -939,6 +939,7 @@ class FrameCsv:
             "height": o.image_size[1] if o.image_size else "",
             "wrong": "" if is_wrong(o) is None else int(is_wrong(o)),
             "confidence": o.confidence,
+            **{f"check_{k}": v for k, v in (getattr(res, "checks", None) or {}).items()},
             "iou_part": o.iou_part, "iou_whole": o.iou_whole,
             **{f"iou_{k}": v for k, v in o.region_iou.items()},
             "goal_in_view": "" if o.goal_in_view is None else int(o.goal_in_view),

@@ -41,7 +41,13 @@ from ..solve.covariance import line_sample_variance
 from ..solve.from_points import calibrate_points
 from ..solve.refine import refine_point_to_line
 from .confidence import MIN_CONFIDENCE, judged
-from .line_fit import confirmed_keypoints, fit_lens, line_fit_std, residual_rms
+from .line_fit import (
+    confirmed_keypoints,
+    confirmed_line_share,
+    fit_lens,
+    line_fit_std,
+    residual_rms,
+)
 from .result import FrameResult
 from .working_size import at_working_size, to_frame_pixels
 
@@ -266,16 +272,16 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
         # one direction of lines alone fixes no court, unless with a circle
         return done(FrameResult("no_court" if len(lines) < 3 else "no_fit"))
     gray = smoothed_gray(image)
-    reg, fraction = _registered(evidence, families, court, pp, model, ellipses, gray)
+    reg, fraction, rival = _registered(evidence, families, court, pp, model, ellipses, gray)
     if (reg is None or fraction < MIN_MATCHED_FRACTION) and ellipses and MAX_ELLIPSES > 1:
         # the first circle may show without the line it needs (the centre circle without the
         # halfway line): the next ones too (a penalty arc on the penalty area's front)
         more = detect_ellipses(evidence, lines, MAX_ELLIPSES, found=ellipses)
         if len(more) > len(ellipses):
-            again, fraction_again = _registered(evidence, families, court, pp, model, more,
-                                                gray)
+            again, fraction_again, rival_again = _registered(evidence, families, court, pp,
+                                                             model, more, gray)
             if reg is None or (again is not None and fraction_again > fraction):
-                reg, fraction, ellipses = again, fraction_again, more
+                reg, fraction, rival, ellipses = again, fraction_again, rival_again, more
                 if keep_debug:
                     debug["ellipses"] = ellipses
     if reg is None:
@@ -304,31 +310,37 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
     line_px = np.concatenate([ln.pixels for ln in lines] or [np.zeros((0, 2))])
     explained = explained_share(camera, court, np.round(line_px), evidence.shape)
     status = "ok" if fraction >= MIN_MATCHED_FRACTION else "uncertain"  # (short: a fallback)
+    checks = {"lines_confirmed": confirmed_line_share(camera, matches, model, evidence.shape),
+              "rival_ratio": rival}
     return done(FrameResult(status, camera, method, keypoints, refs, residual_rms(camera, matches),
                             fraction, std=line_fit_std(camera, matches, lens=options.lens),
-                            line_polarity=evidence.polarity, explained_fraction=explained))
+                            line_polarity=evidence.polarity, explained_fraction=explained,
+                            checks=checks))
 
 
 def _registered(evidence: LineEvidence, families: tuple[list[ImageLine], list[ImageLine]],
                 court: Court, pp: np.ndarray, model: ModelLines, ellipses: list[ImageEllipse],
-                gray: np.ndarray) -> tuple[Registration | None, float]:
+                gray: np.ndarray) -> tuple[Registration | None, float, float]:
     """The best registration (:func:`.register_court`, then :func:`_confirmed_by_objects`) and
     its matched fraction; None if it matches too little of the court in view (under
     :data:`MIN_SHORT_FRACTION`: the caller tells a short fit from a whole) or its court
-    covers too little of the playing surface (:data:`MIN_COURT_COVERAGE`)."""
+    covers too little of the playing surface (:data:`MIN_COURT_COVERAGE`); and the best other
+    candidate's score over its own (0 without one)."""
     candidates = register_court(evidence, families, court, pp, model, ellipses=ellipses)
     if not candidates:
-        return None, 0.0
+        return None, 0.0, 0.0
     reg = _confirmed_by_objects(candidates, gray, court) if court.objects else candidates[0]
+    other = max((c.score for c in candidates if c is not reg), default=0.0)
+    rival = float(np.clip(other / reg.score, 0.0, 1.5)) if reg.score > 0 else 1.5
     matched = len(reg.matches.world)
     fraction = matched / max(reg.matches.in_view, 1)
     if matched < MIN_MATCHED or fraction < MIN_SHORT_FRACTION:
-        return None, fraction
+        return None, fraction, rival
     coverage = surface_agreement(reg.camera.homography[None], evidence, court, grid=18,
                                  margin=0.0)[0]
     if coverage < MIN_COURT_COVERAGE:
-        return None, fraction
-    return reg, fraction
+        return None, fraction, rival
+    return reg, fraction, rival
 
 
 def _confirmed_by_objects(candidates: list[Registration], gray: np.ndarray,

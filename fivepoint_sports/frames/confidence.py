@@ -2,10 +2,12 @@
 status it gives (``ok`` at :data:`MIN_CONFIDENCE` or more, else ``uncertain``: the camera is
 kept in the row, not thrown away).
 
-The probability is a logistic function of three things a cold fit knows of itself: the share of
+The probability is a logistic function of four things a cold fit knows of itself: the share of
 the court's samples in view that found a line (``matched_fraction``), the share of the frame's
-line pixels on and about the court that the court explains (``explained_fraction``), and how
-well the lines fix the focal length (its standard deviation over itself, on a log scale). It
+line pixels on and about the court that the court explains (``explained_fraction``), how well
+the lines fix the focal length (its standard deviation over itself, on a log scale), and how
+close the search's best other camera came (``checks["rival_ratio"]``: its score over the
+chosen one's, 1.5 at most, and 1.5 where the chosen one's is not positive). It
 was fitted on the real sets of ``../shared/data`` (WC14, VNL, tennis, Bundesliga,
 basketball_gasby, and their frames calibrated with other sports' courts: 969 cameras, 139 of
 them wrong), with the fits that match as little as :data:`.MIN_SHORT_FRACTION` kept; see
@@ -22,21 +24,25 @@ from .result import CAMERA_STATUSES, FrameResult
 #: a camera less likely than this to be right is ``uncertain`` (``--min-confidence``)
 MIN_CONFIDENCE = 0.5
 
-#: the logistic's weights of (matched fraction, explained share, ln(std_focal / focal)) and its
-#: constant. At 0.5 on the sets it was fitted on (``benchmarks/real_data.py``'s per-frame rows,
-#: the registration gate at 0.40): ok and wrong 13 -> 5 of 847 real frames with a camera (dfl
-#: 7 -> 2, tennis 3 -> 1, VNL 3 -> 2), right frames made uncertain 21 (basketball 16, dfl 5);
-#: each set left out of the fit and judged by the others' fit: 5 wrong and 39 right made
-#: uncertain (dfl 14, basketball 25, the others 0). Frames given another sport's court: 31 of
-#: 122 cameras stay ok (112 with that set left out): the wrong court is not told by these.
-CONFIDENCE_WEIGHTS = (13.59, 7.58, -1.23, -17.01)
+#: the logistic's weights of (matched fraction, explained share, ln(std_focal / focal), rival
+#: ratio) and its constant. At 0.5 on the sets it was fitted on (``benchmarks/real_data.py``'s
+#: per-frame rows, the registration gate at 0.40): ok and wrong 13 -> 6 of 847 real frames
+#: with a camera (dfl 7 -> 3, tennis 3 -> 2, VNL 3 -> 1), right frames made uncertain 14
+#: (basketball 13, dfl 1); each set left out of the fit and judged by the others' fit: 6 wrong
+#: and 33 right made uncertain (dfl 7, basketball 26, the others 0). Frames given another
+#: sport's court: 23 of 122 cameras stay ok (112 with that set left out): the wrong court is
+#: told only in part. Without the rival ratio: 5 wrong, 21 right made uncertain, 31 wrong-court
+#: cameras ok
+CONFIDENCE_WEIGHTS = (11.98, 5.61, -1.06, -1.58, -12.68)
+#: the rival ratio taken where the search kept none (a camera computed elsewhere)
+NO_RIVAL = 0.0
 #: the focal length's relative standard deviation taken where the lines give none (they do
 #: not fix it): as large as the focal length itself (as the fit took it)
 UNFIXED_FOCAL_STD = 1.0
 
 
 def confidence(matched_fraction: float, explained_fraction: float | None,
-               focal_std_rel: float | None) -> float:
+               focal_std_rel: float | None, rival_ratio: float = NO_RIVAL) -> float:
     """The probability (0-1) that a camera fitted so is right (see :data:`CONFIDENCE_WEIGHTS`);
     an unknown explained share counts as a half, an unknown focal error as
     :data:`UNFIXED_FOCAL_STD`."""
@@ -44,8 +50,8 @@ def confidence(matched_fraction: float, explained_fraction: float | None,
         else explained_fraction
     rel = focal_std_rel if focal_std_rel is not None and math.isfinite(focal_std_rel) \
         and focal_std_rel > 0 else UNFIXED_FOCAL_STD
-    wm, we, wf, w0 = CONFIDENCE_WEIGHTS
-    z = wm * matched_fraction + we * explained + wf * math.log(rel) + w0
+    wm, we, wf, wr, w0 = CONFIDENCE_WEIGHTS
+    z = wm * matched_fraction + we * explained + wf * math.log(rel) + wr * rival_ratio + w0
     return 1.0 / (1.0 + math.exp(-z)) if z > -50 else 0.0
 
 
@@ -56,5 +62,6 @@ def judged(result: FrameResult, min_confidence: float = MIN_CONFIDENCE) -> Frame
         return result
     focal_std = result.std.get("focal_px")
     p = confidence(result.matched_fraction, result.explained_fraction,
-                   None if focal_std is None else focal_std / result.camera.focal_px)
+                   None if focal_std is None else focal_std / result.camera.focal_px,
+                   result.checks.get("rival_ratio", NO_RIVAL))
     return replace(result, confidence=p, status="ok" if p >= min_confidence else "uncertain")

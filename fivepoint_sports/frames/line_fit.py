@@ -1,5 +1,6 @@
-"""What a camera's line matches say about it: the RMS of the fit, the keypoints the image
-confirms, the error bars of the camera, and its lens (:func:`fit_lens`).
+"""What a camera's line matches say about it: the RMS of the fit, the keypoints and the share
+of the lines in view the image confirms, the error bars of the camera, and its lens
+(:func:`fit_lens`).
 """
 
 from __future__ import annotations
@@ -12,7 +13,7 @@ from ..camera import Camera
 from ..courts.model import Court
 from ..detect.ridge import LineEvidence
 from ..errors import DegenerateConfigurationError
-from ..register.matching import LineMatches, match_samples
+from ..register.matching import LineMatches, match_samples, project_samples
 from ..register.model import ModelLines
 from ..solve.covariance import angle_std_deg, line_fit_covariance
 from ..solve.refine import LensPrior, refine_point_to_line
@@ -48,6 +49,28 @@ def confirmed_keypoints(camera: Camera, matches: LineMatches, court: Court,
         if lines_near >= (1 if court.point_kinds[name] == "end" else 2):
             out[name] = (float(p[0]), float(p[1]))
     return out
+
+
+#: a court line in view is confirmed when this share of its samples there found a line pixel
+LINE_CONFIRMED_SHARE = 0.25
+#: ... counting the lines with at least this many samples in view (one per 3 px: 45 px)
+LINE_IN_VIEW_SAMPLES = 15
+
+
+def confirmed_line_share(camera: Camera, matches: LineMatches, model: ModelLines,
+                         shape: tuple[int, int]) -> float:
+    """The share of the court lines in view (:data:`LINE_IN_VIEW_SAMPLES`, along their whole
+    visible length) that the image confirms (:data:`LINE_CONFIRMED_SHARE` of their samples
+    matched): a line predicted in view and missing counts against the camera, however well its
+    other lines fit. 1 where no line is long enough in view to judge."""
+    idx, _, _ = project_samples(camera, model, shape, 3)
+    n_lines = int(model.line_index.max()) + 1 if len(model.line_index) else 0
+    in_view = np.bincount(model.line_index[idx], minlength=n_lines)
+    matched = np.bincount(matches.line_index, minlength=n_lines)[:n_lines]
+    judged = in_view >= LINE_IN_VIEW_SAMPLES
+    if not judged.any():
+        return 1.0
+    return float(np.mean(matched[judged] >= LINE_CONFIRMED_SHARE * in_view[judged]))
 
 
 #: what the line fit's own standard deviations miss on real frames (a court a little off the

@@ -43,7 +43,9 @@ class FrameResult:
     frame's detected line pixels on and about the court that its projected lines explain
     (:func:`.explained_share`; for a tracked frame, that of its shot's cold start);
     ``confidence`` the probability (0-1) that the camera is right (:func:`.confidence`; None
-    without a camera).
+    without a camera); ``checks`` what a cold fit's self-checks measured: ``lines_confirmed``
+    (:func:`.confirmed_line_share`) and ``rival_ratio``, the score of the best other camera the
+    search found over the chosen one's (0 without one).
     """
 
     status: str
@@ -59,6 +61,7 @@ class FrameResult:
     line_polarity: int = 1
     explained_fraction: float | None = None
     confidence: float | None = None
+    checks: dict[str, float] = field(default_factory=dict)
 
     @property
     def ok(self) -> bool:

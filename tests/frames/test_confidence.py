@@ -20,21 +20,24 @@ share = st.floats(0.0, 1.0)
 
 
 @settings(max_examples=200, deadline=None)
-@given(share, share, st.floats(1e-4, 1.0), st.floats(0.01, 0.5))
+@given(share, share, st.floats(1e-4, 1.0), st.floats(0.0, 1.5), st.floats(0.01, 0.5))
 def test_confidence_grows_with_what_the_image_confirms(matched: float, explained: float,
-                                                        focal_std: float, step: float) -> None:
-    p = confidence(matched, explained, focal_std)
+                                                        focal_std: float, rival: float,
+                                                        step: float) -> None:
+    p = confidence(matched, explained, focal_std, rival)
     assert 0.0 <= p <= 1.0
-    assert confidence(min(matched + step, 1.0), explained, focal_std) >= p
-    assert confidence(matched, min(explained + step, 1.0), focal_std) >= p
-    assert confidence(matched, explained, focal_std * (1 + step)) <= p
+    assert confidence(min(matched + step, 1.0), explained, focal_std, rival) >= p
+    assert confidence(matched, min(explained + step, 1.0), focal_std, rival) >= p
+    assert confidence(matched, explained, focal_std * (1 + step), rival) <= p
+    assert confidence(matched, explained, focal_std, rival + step) <= p  # a rival as good
 
 
 def test_the_fits_a_broadcast_gives_and_those_it_does_not() -> None:
-    # a whole court confirmed with a well-fixed focal length, and the matched and explained
-    # shares of the wrong fits seen on the real sets (their medians, 0.57 and 0.48)
+    # a whole court confirmed with a well-fixed focal length and no rival, and the wrong fits
+    # seen on the real sets (their medians: matched 0.57, explained 0.48, focal 3.5 %, rival
+    # 1.04)
     assert confidence(0.9, 0.75, 0.02) > 0.97
-    assert confidence(0.57, 0.48, 0.035) < MIN_CONFIDENCE
+    assert confidence(0.57, 0.48, 0.035, 1.04) < MIN_CONFIDENCE
     # what is not known counts against: no explained share, no focal error bar
     assert confidence(0.9, None, None) < confidence(0.9, 0.75, 0.02)
 
@@ -42,10 +45,10 @@ def test_the_fits_a_broadcast_gives_and_those_it_does_not() -> None:
 def test_judged_keeps_the_camera_and_says_whether_to_trust_it() -> None:
     camera = Camera.look_at([0.0, -20.0, 8.0], [0.0, 0.0, 0.0], 1500.0, [640.0, 360.0])
     fit = FrameResult("ok", camera, "homography", matched_fraction=0.6, explained_fraction=0.4,
-                      std={"focal_px": 60.0})
+                      std={"focal_px": 60.0}, checks={"rival_ratio": 1.2})
     doubted = judged(fit)
     assert doubted.status == "uncertain" and doubted.camera is camera
-    assert doubted.confidence == confidence(0.6, 0.4, 0.04) < MIN_CONFIDENCE
+    assert doubted.confidence == confidence(0.6, 0.4, 0.04, 1.2) < MIN_CONFIDENCE
     assert judged(fit, min_confidence=0.0).status == "ok"
     # a short fit the search kept is judged the same way
     short = FrameResult("uncertain", camera, "homography", matched_fraction=0.5,
@@ -64,3 +67,28 @@ def test_a_calibrated_sample_is_sure_and_a_demanding_minimum_makes_it_uncertain(
     assert doubted.status == "uncertain" and not doubted.ok and doubted.has_camera
     assert np.allclose(doubted.camera.homography / doubted.camera.homography[2, 2],
                        result.camera.homography / result.camera.homography[2, 2])
+
+
+def test_a_court_line_in_view_and_missing_counts_against_the_camera() -> None:
+    from dataclasses import replace as replaced
+
+    from fivepoint_sports.frames.line_fit import confirmed_line_share
+    from fivepoint_sports.register.model import model_lines
+
+    image = cv2.imread(str(SAMPLES / "tennis_frame.jpg"))
+    court = load_court("tennis")
+    result = calibrate_image(image, court, keep_debug=True)
+    matches, model = result.debug["matches"], model_lines(court)
+    camera, shape = result.camera, image.shape[:2]
+    assert result.checks["lines_confirmed"] == confirmed_line_share(camera, matches, model,
+                                                                    shape) == 1.0
+    # one long line's matches taken away: it is in view and no longer confirmed
+    lines, counts = np.unique(matches.line_index, return_counts=True)
+    gone = lines[np.argmax(counts)]
+    keep = matches.line_index != gone
+    fewer = replaced(matches, world=matches.world[keep], image=matches.image[keep],
+                     normals=matches.normals[keep], line_index=matches.line_index[keep])
+    share = confirmed_line_share(camera, fewer, model, shape)
+    judged_lines = round(1 / (1 - share))
+    assert share < 1.0 and judged_lines >= 4  # one of the lines in view
+    assert 0.0 <= result.checks["rival_ratio"] <= 1.5
