@@ -6,7 +6,8 @@ start-up of the command line.
 For each size a soccer clip of one shot (no cuts, players on) is rendered into a temporary
 folder (not timed) and then, on one thread:
 
-* decode: ``batch.sources.read_frames`` over the clip, per frame;
+* decode: ``batch.sources.read_frames`` over the clip, per frame (each frame let go, as a run
+  does);
 * cold: ``calibrate_image`` on the first ``--cold`` frames, per frame (median and p90);
 * tracked: a ``Tracker`` over the clip, per frame after the first (which is cold);
 * tracked + decode + CSV: the same, timed around the decode, the step and the row's write
@@ -70,13 +71,13 @@ def time_size(size: tuple[int, int], frames: int, cold: int, folder: Path
     clip = folder / f"soccer_{size[1]}.mp4"
     render_clip("soccer", clip, frames=frames, seed=3, size=size, cuts=False)
     court = load_court("soccer")
-    decode, images = [], []
+    decode = []  # frames not kept: a run lets each go (kept, each costs fresh memory)
     t = time.perf_counter()
-    for frame in read_frames(str(clip)):
+    for _ in read_frames(str(clip)):
         now = time.perf_counter()
         decode.append(now - t)
-        images.append(frame.image)
-        t = time.perf_counter()
+        t = now
+    images = [frame.image for frame in read_frames(str(clip))]
     cold_times = []
     for image in images[:cold]:
         t = time.perf_counter()

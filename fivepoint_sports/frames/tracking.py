@@ -34,6 +34,8 @@ from .working_size import at_working_size, to_frame_pixels, to_working_size
 
 #: searches (px) of the tracking refinement, wide to narrow
 TRACK_SCHEDULE = (10.0, 5.0, 3.0)
+#: Levenberg-Marquardt iterations at each search of the schedule but the last, and at the last
+TRACK_ITERATIONS = (3, 6)
 #: a profile's ridge must stand this many grey levels above its sides
 MIN_PROFILE_CONTRAST = 6.0
 #: a track is lost when fewer than this share of the samples in view find their line
@@ -135,7 +137,6 @@ def track_frame(camera: Camera, gray: np.ndarray, model: ModelLines,
     the previous camera's unless ``lens`` frees k1 under that prior (freed on every frame, k1
     trades with the focal length: 0.25 % median focal error on pinhole renders against
     0.11 %)."""
-    matches = match_profiles(camera, gray, model, TRACK_SCHEDULE[0], polarity)
     for search in TRACK_SCHEDULE:
         matches = match_profiles(camera, gray, model, search, polarity)
         if len(matches.world) < 12:
@@ -144,7 +145,8 @@ def track_frame(camera: Camera, gray: np.ndarray, model: ModelLines,
             camera.focal_px, camera.R, fixed_centre, camera.principal_point, k1=camera.k1,
             k2=camera.k2)
         camera = refine_point_to_line(start, matches.world, matches.image, matches.normals,
-                                      huber_px=1.5, max_iterations=6,
+                                      huber_px=1.5, max_iterations=TRACK_ITERATIONS[
+                                          search == TRACK_SCHEDULE[-1]],
                                       fix_centre=fixed_centre is not None, lens=lens)
     return camera, match_profiles(camera, gray, model, TRACK_SCHEDULE[-1], polarity)
 
