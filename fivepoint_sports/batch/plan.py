@@ -15,8 +15,13 @@ from pathlib import Path
 from ..media import is_video
 from .sources import expand_inputs, frame_positions
 
-#: frames per task of a parallel run unless told otherwise
+#: frames per task of a parallel run unless told otherwise: at most this many ...
 DEFAULT_CHUNK_FRAMES = 500
+#: ... and about this many tasks per process (a run of fewer frames is spread over them: a
+#: folder of 40 stills, or a 400-frame clip, on 2 processes), but no fewer frames than
+#: :data:`MIN_CHUNK_FRAMES` a task (each starts cold)
+CHUNKS_PER_WORKER = 4
+MIN_CHUNK_FRAMES = 5
 
 
 def sequences(paths: list[str]) -> list[list[str]]:
@@ -52,7 +57,9 @@ class Chunk:
     ``expected`` is how many frames the chunk should return (0 when unknown). A video's chunk
     ``at_cuts`` runs from its first shot cut at or after ``start`` (``start`` itself when 0)
     to before its first cut at or after ``stop``: it begins where a tracker starts afresh
-    anyway, so that the chunks of a run give the rows of the clip calibrated whole.
+    anyway, so that the chunks of a run give the rows of the clip calibrated whole. A folder's
+    chunk at cuts does the same over its images (``start`` and ``stop`` frame indices; its
+    ``sources`` run from the image before its start to the folder's end).
     """
 
     sources: tuple[str, ...]
@@ -71,6 +78,9 @@ class Chunk:
             end = "end" if self.stop is None else str(self.stop - 1)
             cuts = " (at its cuts)" if self.at_cuts else ""
             return f"{self.sources[0]} frames {self.start}-{end}{cuts}"
+        if self.at_cuts:
+            end = "end" if self.stop is None else str(self.stop - 1)
+            return f"{Path(self.sources[0]).parent} images {self.start}-{end} (at its cuts)"
         if len(self.sources) == 1:
             return self.sources[0]
         return f"{self.sources[0]} .. {self.sources[-1]} ({len(self.sources)} images)"
@@ -103,7 +113,8 @@ def _replay_from(first: int, starts: set[int] | None) -> int:
 
 def plan_chunks(inputs: list[str], chunk_frames: int | None = None,
                 done: Iterable[tuple[str, int]] = frozenset(),
-                shot_starts: Iterable[tuple[str, int]] | None = None) -> list[Chunk]:
+                shot_starts: Iterable[tuple[str, int]] | None = None,
+                at_cuts: bool = True) -> list[Chunk]:
     """The chunks of a run, in input order.
 
     ``chunk_frames`` frames (or images of one folder) per chunk; None or 0: one chunk per video
@@ -112,7 +123,8 @@ def plan_chunks(inputs: list[str], chunk_frames: int | None = None,
     A chunk starts at its first missing frame (a cold start there) or, given the frames where
     the earlier run's tracker started cold (``shot_starts``, :func:`.shot_starts`), at the
     start of the shot that was cut off, the done frames replayed and not returned: a resumed
-    run then gives the rows an uninterrupted one gives.
+    run then gives the rows an uninterrupted one gives. Untracked (``at_cuts`` False), the
+    chunks are cut where the frames fall: there is no shot to keep whole.
     """
     if chunk_frames is not None and chunk_frames < 0:
         raise ValueError(f"chunk_frames must be >= 0, got {chunk_frames}")
@@ -127,7 +139,11 @@ def plan_chunks(inputs: list[str], chunk_frames: int | None = None,
             for path in group:
                 starts = None if starts_by_source is None else starts_by_source.get(path, set())
                 chunks.extend(_video_chunks(path, step, done_by_source.get(path, set()),
-                                            starts))
+                                            starts, at_cuts))
+            continue
+        if at_cuts and step and len(group) > step and not any(p in done_by_source
+                                                              for p in group):
+            chunks.extend(_image_chunks_at_cuts(group, [position[p] for p in group], step))
             continue
         for i in range(0, len(group), step or len(group)):
             piece = group[i:i + (step or len(group))]
@@ -147,16 +163,32 @@ def plan_chunks(inputs: list[str], chunk_frames: int | None = None,
     return chunks
 
 
+def _image_chunks_at_cuts(group: list[str], index: list[int], step: int) -> list[Chunk]:
+    """A folder's images in chunks of ``step``, moved to the shot cuts as a video's are
+    (:attr:`Chunk.at_cuts`): each holds the image before its nominal start (to tell a cut
+    there) and every image after it to the folder's end (it runs on to the first cut at or
+    after its nominal stop); ``start`` and ``stop`` are frame indices."""
+    out = []
+    for i in range(0, len(group), step):
+        first = max(i - 1, 0)
+        stop = index[i + step] if i + step < len(group) else None
+        out.append(Chunk(tuple(group[first:]), tuple(os.path.abspath(p) for p in group[first:]),
+                         False, index[i], stop, expected=min(step, len(group) - i),
+                         indices=tuple(index[first:]), at_cuts=True))
+    return out
+
+
 def _video_chunks(path: str, step: int | None, done: set[int],
-                  starts: set[int] | None) -> list[Chunk]:
+                  starts: set[int] | None, at_cuts: bool = True) -> list[Chunk]:
     """A video's chunks: of ``step`` frames, moved to the shot cuts (:attr:`Chunk.at_cuts`)
-    when none of its frames is done, else from where each resumes (its shot's start)."""
+    when none of its frames is done (and ``at_cuts``), else from where each resumes (its
+    shot's start)."""
     n = _video_length(path)
     if not done:
         bounds = _bounds(n, step)
         return [Chunk((path,), (os.path.abspath(path),), True, start, stop,
                       expected=(n if stop is None else stop) - start if n else 0,
-                      at_cuts=len(bounds) > 1) for start, stop in bounds]
+                      at_cuts=at_cuts and len(bounds) > 1) for start, stop in bounds]
     out = []
     for start, stop in _bounds(n, step):
         if stop is None and n == 0:  # length unknown: from the first missing frame to the end
@@ -179,6 +211,17 @@ def _video_chunks(path: str, step: int | None, done: set[int],
         out.append(Chunk((path,), (os.path.abspath(path),), True, first, last_stop, skip,
                          len(missing) if n else 0))
     return out
+
+
+def parallel_chunk_frames(inputs: list[str], workers: int) -> int:
+    """The frames per task of a parallel run on ``workers`` processes when not told:
+    :data:`DEFAULT_CHUNK_FRAMES`, or fewer where the run's frames would not give each process
+    :data:`CHUNKS_PER_WORKER` tasks (the frames counted from the containers and folders)."""
+    total = total_expected(plan_chunks(inputs))
+    if total is None:
+        return DEFAULT_CHUNK_FRAMES
+    share = -(-total // max(CHUNKS_PER_WORKER * workers, 1))
+    return int(min(DEFAULT_CHUNK_FRAMES, max(MIN_CHUNK_FRAMES, share)))
 
 
 def total_expected(chunks: Iterable[Chunk]) -> int | None:

@@ -44,32 +44,51 @@ def chunk_results(chunk: Chunk, court: Court, *, model: ModelLines | None = None
     model = model or model_lines(court)
     tracker = Tracker(court, principal_point, fix_position, model, lens,
                       min_confidence) if track else None
+    frames = _chunk_frames(chunk, max_pixels, fps)
+    chosen = between_cuts(frames, chunk.start, chunk.stop) if chunk.at_cuts else frames
+    try:
+        for frame in chosen:
+            if chunk.video and chunk.stop is not None and frame.index >= chunk.stop \
+                    and not chunk.at_cuts:
+                break
+            wanted = (frame.source, frame.index) not in chunk.skip
+            if frame.image is None:
+                if wanted:
+                    yield frame, None
+                continue
+            if tracker is not None:
+                result = tracker.step(frame.image)
+            elif wanted:
+                result = calibrate_image(frame.image, court, principal_point, model=model,
+                                         lens=lens, keep_debug=keep_debug,
+                                         min_confidence=min_confidence)
+            if wanted:
+                yield frame, result
+    finally:
+        frames.close()
+
+
+def _chunk_frames(chunk: Chunk, max_pixels: int, fps: float | None) -> Iterator[Frame]:
+    """A chunk's frames in order, named as given: a video's from its start (from the frame
+    before, at cuts), or each image as the frame its position says, at ``frame / fps``
+    seconds given ``fps``."""
+    if chunk.video:
+        start = chunk.start
+        frames = read_frames(chunk.files[0], max(start - 1, 0) if chunk.at_cuts else start,
+                             max_pixels)
+        try:
+            for frame in frames:
+                yield replace(frame, source=chunk.sources[0])
+        finally:
+            frames.close()
+        return
     indices = chunk.indices or (0,) * len(chunk.sources)
     for source, file, position in zip(chunk.sources, chunk.files, indices):
-        start = chunk.start if chunk.video else 0
-        frames = read_frames(file, max(start - 1, 0) if chunk.at_cuts else start, max_pixels)
-        chosen = between_cuts(frames, start, chunk.stop) if chunk.at_cuts else frames
+        frames = read_frames(file, 0, max_pixels)
         try:
-            for frame in chosen:
-                if chunk.stop is not None and frame.index >= chunk.stop and not chunk.at_cuts:
-                    break
-                frame = replace(frame, source=source)
-                if not chunk.video:
-                    frame = replace(frame, index=position,
-                                    time_s=position / fps if fps else None)
-                wanted = (source, frame.index) not in chunk.skip
-                if frame.image is None:
-                    if wanted:
-                        yield frame, None
-                    continue
-                if tracker is not None:
-                    result = tracker.step(frame.image)
-                elif wanted:
-                    result = calibrate_image(frame.image, court, principal_point, model=model,
-                                             lens=lens, keep_debug=keep_debug,
-                                             min_confidence=min_confidence)
-                if wanted:
-                    yield frame, result
+            for frame in frames:
+                yield replace(frame, source=source, index=position,
+                              time_s=position / fps if fps else None)
         finally:
             frames.close()
 
@@ -128,7 +147,7 @@ def calibrate_inputs(inputs: str | Path | Sequence[str | Path], court: Court | s
     camera whose confidence is under ``min_confidence`` is ``uncertain``."""
     inputs, court = _named(inputs, court)
     model = model_lines(court)
-    for chunk in plan_chunks(inputs, chunk_frames, done):
+    for chunk in plan_chunks(inputs, chunk_frames, done, at_cuts=track):
         yield from chunk_results(chunk, court, model=model, principal_point=principal_point,
                                  track=track, fix_position=fix_position, keep_debug=keep_debug,
                                  lens=lens, fps=fps, min_confidence=min_confidence)

@@ -14,7 +14,13 @@ from typing import TYPE_CHECKING, Annotated, Any
 import typer
 from rich.markup import escape
 
-from ..batch.plan import DEFAULT_CHUNK_FRAMES, Chunk, plan_chunks, total_expected
+from ..batch.plan import (
+    DEFAULT_CHUNK_FRAMES,
+    Chunk,
+    parallel_chunk_frames,
+    plan_chunks,
+    total_expected,
+)
 from ..batch.sources import MAX_PIXELS, expand_inputs
 from ..courts.loader import load_court
 from ..courts.model import Court
@@ -146,10 +152,10 @@ def calibrate(
     done, starts = _resumed(csv_path, repair) if resume else (frozenset(), None)
     _make_debug_dir(debug_dir, inputs)
     if parallel and chunk_frames is None:
-        chunk_frames = DEFAULT_CHUNK_FRAMES
+        chunk_frames = _task_frames(inputs, workers, scheduler)
     # tracked, a shot cut off is replayed from its start: the rows of an uninterrupted run
-    chunks = plan_chunks(inputs, chunk_frames, done,
-                         starts if track and debug_dir is None else None)
+    tracked = track and debug_dir is None
+    chunks = plan_chunks(inputs, chunk_frames, done, starts if tracked else None, tracked)
     runner = _runner(workers, scheduler, len(chunks)) if parallel else None
     options = RunOptions(pp, track, fixed_position, debug_dir is not None, max_pixels, lens,
                          fps, min_confidence)
@@ -257,6 +263,14 @@ def _resumed(csv_path: Path, repair: bool = False,
         raise fail(f"--resume: {exc}") from None
     except OSError as exc:
         raise fail(f"--resume: cannot read {str(csv_path)!r} ({exc.strerror})") from None
+
+
+def _task_frames(inputs: list[str], workers: int, scheduler: str | None) -> int:
+    """Frames per task of a parallel run not told (``--chunk-frames``): enough tasks for the
+    local processes (:func:`.parallel_chunk_frames`); on a cluster, the default."""
+    if scheduler is not None:
+        return DEFAULT_CHUNK_FRAMES
+    return parallel_chunk_frames(inputs, workers or os.cpu_count() or 1)
 
 
 def _runner(workers: int, scheduler: str | None, n_chunks: int) -> Any:

@@ -74,3 +74,48 @@ def test_a_chunked_clip_gives_the_rows_of_the_whole(clip: Path) -> None:
         chunks = plan_chunks([str(clip)], step)
         assert all(c.at_cuts for c in chunks) and len(chunks) == -(-40 // step)
         assert _rows(clip, step) == whole, step
+
+
+def test_a_chunked_folder_of_frames_gives_the_rows_of_the_whole(clip: Path, tmp_path: Path
+                                                                 ) -> None:
+    # the clip's frames as stills of one folder: its chunks move to the cuts as a video's do
+    import cv2
+
+    from fivepoint_sports.batch.sources import read_frames
+
+    folder = tmp_path / "frames"
+    folder.mkdir()
+    for frame in read_frames(str(clip)):
+        cv2.imwrite(str(folder / f"f{frame.index}.png"), frame.image)
+    whole = _rows(folder, None)
+    assert len(whole) == 40 and [r["frame"] for r in whole] == list(range(40))
+    for step in (7, 20):
+        chunks = plan_chunks([str(folder)], step)
+        assert all(c.at_cuts for c in chunks) and len(chunks) == -(-40 // step)
+        assert _rows(folder, step) == whole, step
+
+
+def test_a_parallel_run_not_told_spreads_its_frames_over_the_processes(clip: Path,
+                                                                        tmp_path: Path) -> None:
+    from fivepoint_sports.batch.plan import (
+        CHUNKS_PER_WORKER,
+        DEFAULT_CHUNK_FRAMES,
+        MIN_CHUNK_FRAMES,
+        parallel_chunk_frames,
+    )
+
+    # 40 frames on 2 processes: 4 tasks each, 5 frames a task
+    assert parallel_chunk_frames([str(clip)], 2) == max(MIN_CHUNK_FRAMES,
+                                                        -(-40 // (CHUNKS_PER_WORKER * 2)))
+    assert parallel_chunk_frames([str(clip)], 64) == MIN_CHUNK_FRAMES
+    stills = [tmp_path / f"s{i}.png" for i in range(3000)]
+    for p in stills:
+        p.write_bytes(b"")  # counted, not read
+    assert parallel_chunk_frames([str(tmp_path)], 2) == 3000 // (CHUNKS_PER_WORKER * 2)
+    assert parallel_chunk_frames([str(tmp_path)], 1) == DEFAULT_CHUNK_FRAMES  # at most
+    # untracked, chunks are cut where the frames fall (no shot to keep whole)
+    chunks = plan_chunks([str(clip)], 7, at_cuts=False)
+    assert not any(c.at_cuts for c in chunks)
+    assert [(c.start, c.stop) for c in chunks][:2] == [(0, 7), (7, 14)]
+    folder = plan_chunks([str(tmp_path)], 1000, at_cuts=False)
+    assert [len(c.sources) for c in folder] == [1000, 1000, 1000]
