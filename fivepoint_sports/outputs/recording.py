@@ -26,7 +26,8 @@ entity paths are fixed by CONVENTIONS.md:
     ``frustum_image``).
 ``plots/...``
     ``focal_px``, ``pan_deg``, ``tilt_deg``, ``roll_deg``, ``cam_x``, ``cam_y``, ``cam_z``,
-    ``reproj_rms_px`` (``Scalars``), one plot per quantity; ``plots/<name>/low`` and ``/high``
+    ``reproj_rms_px``, ``confidence`` (``Scalars``), one plot per quantity (the last two
+    share one); ``plots/<name>/low`` and ``/high``
     its error band (the value -+ one standard deviation of ``FrameResult.std``), where the
     result has one. CONVENTIONS.md does not list the position and the bands; they are
     additions.
@@ -91,12 +92,13 @@ WORLD_CAMERA = "world/camera"
 WORLD_PINHOLE = "world/camera/image"
 PLOTS = "plots"
 PLOT_NAMES = ("focal_px", "pan_deg", "tilt_deg", "roll_deg", "cam_x", "cam_y", "cam_z",
-              "reproj_rms_px")
+              "reproj_rms_px", "confidence")
 #: one plot per quantity: (title, series)
 PLOT_PANELS = (("focal length (px)", ("focal_px",)),
                ("pan red, tilt green, roll blue (deg)", ("pan_deg", "tilt_deg", "roll_deg")),
                ("position x red, y green, z blue (m)", ("cam_x", "cam_y", "cam_z")),
-               ("reprojection error (px)", ("reproj_rms_px",)))
+               ("reprojection error (px) yellow, confidence (0-1) cyan",
+                ("reproj_rms_px", "confidence")))
 #: a series' error band, the value -+ one std: ``plots/<name>/low`` and ``plots/<name>/high``
 BAND = ("low", "high")
 STATUS = "status"
@@ -121,7 +123,8 @@ PREDICTED_RGB = (150, 150, 200)
 #: the plots' series colours; an error band is its series' colour, fainter
 SERIES_RGB = {"focal_px": (230, 230, 230), "pan_deg": (255, 90, 90), "tilt_deg": (90, 220, 90),
               "roll_deg": (90, 150, 255), "cam_x": (255, 90, 90), "cam_y": (90, 220, 90),
-              "cam_z": (90, 150, 255), "reproj_rms_px": (255, 200, 0)}
+              "cam_z": (90, 150, 255), "reproj_rms_px": (255, 200, 0),
+              "confidence": (0, 220, 255)}
 
 def default_blueprint(court: Court | None = None) -> rrb.Blueprint:
     """Viewer layout, a dashboard: the image over one plot per quantity (its error band a
@@ -522,13 +525,14 @@ class Recording:
 
     def _log_plots(self, log: Any, camera: Camera, result: Any) -> None:
         """The scalars over time, one plot per quantity (:data:`PLOT_PANELS`): focal, angles,
-        position, reprojection error, each with its error band where the result has a
-        standard deviation for it (``FrameResult.std``)."""
+        position, reprojection error and confidence, each with its error band where the result
+        has a standard deviation for it (``FrameResult.std``)."""
         pan, tilt, roll = camera.angles_deg
         rms = getattr(result, "reproj_rms_px", None)
         x, y, z = (float(v) for v in camera.centre)
         values = {"focal_px": camera.focal_px, "pan_deg": pan, "tilt_deg": tilt,
-                  "roll_deg": roll, "cam_x": x, "cam_y": y, "cam_z": z, "reproj_rms_px": rms}
+                  "roll_deg": roll, "cam_x": x, "cam_y": y, "cam_z": z, "reproj_rms_px": rms,
+                  "confidence": getattr(result, "confidence", None)}
         std = getattr(result, "std", None) or {}
         for name in PLOT_NAMES:
             v = values[name]

@@ -198,7 +198,7 @@ def recorded(scene, tmp_path_factory):
     path = tmp_path_factory.mktemp("rrd") / "run.rrd"
     results = [
         FrameResult("ok", cam, "five_point", keypoints, refs, reproj_rms_px=0.42,
-                    std={"focal_px": 12.5, "pan_deg": 0.05, "cam_z": 0.3}),
+                    std={"focal_px": 12.5, "pan_deg": 0.05, "cam_z": 0.3}, confidence=0.93),
         FrameResult("no_fit"),
         FrameResult("ok", cam, "homography", keypoints, {}, reproj_rms_px=None),
     ]
@@ -217,7 +217,7 @@ def test_recording_entities_and_static_content(recorded):
         "world/court", "world/objects", "world/reference_points", "world/camera",
         "world/camera/image",
         "plots/focal_px", "plots/pan_deg", "plots/tilt_deg", "plots/roll_deg",
-        "plots/cam_x", "plots/cam_y", "plots/cam_z", "plots/reproj_rms_px",
+        "plots/cam_x", "plots/cam_y", "plots/cam_z", "plots/reproj_rms_px", "plots/confidence",
     }
     assert expected <= set(rows)
     assert {"birdseye/court", "world/court", "world/objects", "world/reference_points"} <= static
@@ -266,6 +266,7 @@ def test_recording_values(recorded, scene):
     assert at_frame(rows["plots/tilt_deg"], 2, "Scalars:scalars")[0] == pytest.approx(tilt)
     assert at_frame(rows["plots/roll_deg"], 0, "Scalars:scalars")[0] == pytest.approx(roll)
     assert at_frame(rows["plots/reproj_rms_px"], 0, "Scalars:scalars") == [0.42]
+    assert at_frame(rows["plots/confidence"], 0, "Scalars:scalars") == [0.93]
     # the position, and the error bands a result has: the value -+ its std
     assert at_frame(rows["plots/cam_z"], 0, "Scalars:scalars") == [cam.centre[2]]
     for side, sign in (("low", -1), ("high", 1)):
