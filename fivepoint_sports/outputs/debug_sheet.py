@@ -78,14 +78,17 @@ def draw_debug(image: np.ndarray, result, court: Court) -> np.ndarray:
 
 
 def sheet_title(result: FrameResult) -> str:
-    """The debug sheet's summary of a frame: status, method, points, the camera, and the lines'
-    polarity where they were not the bright lines looked for first."""
+    """The debug sheet's summary of a frame: status, method, points, the camera, its
+    confidence, and the lines' polarity where they were not the bright lines looked for
+    first."""
     title = f"{result.status} {result.method} points={result.n_points}"
     if result.camera is not None:
         cam = result.camera
         title += (f" f={cam.focal_px:.0f}px C=({cam.centre[0]:.1f},{cam.centre[1]:.1f},"
                   f"{cam.centre[2]:.1f}) rms={result.reproj_rms_px or 0:.2f}px")
-    if result.ok and result.line_polarity != BRIGHT_LINES:
+    if result.confidence is not None:
+        title += f" confidence={result.confidence:.2f}"
+    if result.has_camera and result.line_polarity != BRIGHT_LINES:
         title += {DARK_LINES: " dark lines", EDGE_LINES: " lines seen as colour edges"}.get(
             result.line_polarity, " lines of either tone")
     return title

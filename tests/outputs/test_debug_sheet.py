@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from fivepoint_sports import Camera
-from fivepoint_sports.detect.pixels import DARK_LINES, EITHER_LINES
+from fivepoint_sports.detect.pixels import DARK_LINES, EDGE_LINES, EITHER_LINES
 from fivepoint_sports.frames.result import FrameResult
 from fivepoint_sports.outputs.debug_sheet import sheet_title
 
@@ -16,3 +16,11 @@ def test_the_debug_sheet_says_when_the_lines_were_not_bright() -> None:
     assert sheet_title(FrameResult("ok", camera, "homography", line_polarity=EITHER_LINES)
                        ).endswith(" lines of either tone")
     assert sheet_title(FrameResult("no_fit")) == "no_fit  points=0"
+
+
+def test_the_debug_sheet_says_how_sure_the_camera_is() -> None:
+    camera = Camera.look_at([0.0, -30.0, 10.0], [0.0, 0.0, 0.0], 1000.0, [640.0, 360.0])
+    title = sheet_title(FrameResult("uncertain", camera, "homography", confidence=0.314,
+                                    line_polarity=EDGE_LINES))
+    assert title.startswith("uncertain homography")
+    assert " confidence=0.31 " in title and title.endswith(" lines seen as colour edges")
