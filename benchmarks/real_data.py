@@ -1187,8 +1187,7 @@ def is_wrong(o: FrameOutcome) -> bool | None:
 def wrong_points_row(name: str, outs: list[FrameOutcome]) -> Row:
     """The frames reported ok whose points' median error exceeds :data:`WRONG_POINT_SHARE` of
     the image diagonal: a wrong camera the tool did not know was wrong."""
-    wrong = [o for o in outs if o.ok and o.reproj_errors and o.image_size is not None
-             and np.median(o.reproj_errors) > WRONG_POINT_SHARE * math.hypot(*o.image_size)]
+    wrong = [o for o in outs if o.ok and is_wrong(o)]
     ok = sum(o.ok for o in outs)
     return Row(name, f"wrong frames: ok with median point error > {100 * WRONG_POINT_SHARE:g} % "
                      "of the diagonal", f"{len(wrong)} of {ok} ok")

@@ -15,14 +15,12 @@ gradient's strength and direction from the structure tensor of the channels).
 
 from __future__ import annotations
 
-import math
-
 import cv2
 import numpy as np
 
 from ..courts.model import Court
 from .pixels import EDGE_LINES, mask_nonzero
-from .ridge import BORDER_PX, LineEvidence
+from .ridge import LineEvidence, clear_border, robust_threshold
 from .surface import surface_mask
 
 #: Gaussian scale (px) of the colour gradient: a compressed, upscaled broadcast frame's edges
@@ -39,13 +37,10 @@ def colour_gradient(image: np.ndarray, scale: float = EDGE_SCALE
     """Di Zenzo's colour gradient of a BGR (or grey) frame in Lab at ``scale``: its strength
     (H, W) float32, the square root of the structure tensor's larger eigenvalue, and the unit
     normal across the edge (H, W, 2), its eigenvector (sign arbitrary)."""
-    if image.ndim == 2:
-        channels = [image.astype(np.float32)]
-    else:
-        lab = cv2.cvtColor(image, cv2.COLOR_BGR2LAB).astype(np.float32)
-        channels = cv2.split(cv2.GaussianBlur(lab, (0, 0), scale))
-    if image.ndim == 2:
-        channels = [cv2.GaussianBlur(channels[0], (0, 0), scale)]
+    planes = image.astype(np.float32) if image.ndim == 2 else \
+        cv2.cvtColor(image, cv2.COLOR_BGR2LAB).astype(np.float32)
+    blurred = cv2.GaussianBlur(planes, (0, 0), scale)
+    channels = [blurred] if image.ndim == 2 else cv2.split(blurred)
     gxx = np.zeros(image.shape[:2], np.float32)
     gyy = np.zeros_like(gxx)
     gxy = np.zeros_like(gxx)
@@ -73,19 +68,10 @@ def edge_evidence(image: np.ndarray, court: Court | None = None, surface_rank: i
     (wood grain, compression) sets it."""
     strength, normal = colour_gradient(image)
     field_mask = surface_mask(image, court, surface_rank)
-    inside = strength[field_mask][::7]
-    if inside.size:
-        med = float(np.median(inside))
-        mad = float(np.median(np.abs(inside - med))) + 1e-6
-        threshold = max(EDGE_MIN, med + EDGE_K * 1.4826 * mad)
-    else:
-        threshold = math.inf
-    candidates = (strength > threshold) & field_mask
-    ys, xs = mask_nonzero(candidates)
+    threshold = robust_threshold(strength, field_mask, EDGE_K, EDGE_MIN)
+    ys, xs = mask_nonzero((strength > threshold) & field_mask)
     pixels = _thinned(strength, normal, ys, xs)
-    b = BORDER_PX
-    pixels[:b] = pixels[-b:] = False
-    pixels[:, :b] = pixels[:, -b:] = False
+    clear_border(pixels)
     kept = np.zeros_like(normal)
     kept[pixels] = normal[pixels]
     distance = cv2.distanceTransform((~pixels).astype(np.uint8), cv2.DIST_L2, 3)

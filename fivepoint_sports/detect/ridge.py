@@ -250,6 +250,27 @@ def _non_max_suppression(strength: np.ndarray, normal: np.ndarray, ys: np.ndarra
     return keep
 
 
+def robust_threshold(strength: np.ndarray, field_mask: np.ndarray, k: float, floor: float
+                     ) -> float:
+    """The strength a line pixel must exceed: ``k`` robust deviations (the MAD's) above the
+    median over the playing surface ``field_mask``, and at least ``floor``; infinite on an
+    empty surface. The surface's own texture sets it."""
+    inside = strength[field_mask][::7]  # a robust spread needs no more than a sample
+    if not inside.size:
+        return math.inf
+    med = float(np.median(inside))
+    mad = float(np.median(np.abs(inside - med))) + 1e-6
+    return max(floor, med + k * 1.4826 * mad)
+
+
+def clear_border(pixels: np.ndarray) -> None:
+    """No line pixel within :data:`BORDER_PX` of the frame's edge (in place): the frame's own
+    border (and black bars) ring the blur."""
+    b = BORDER_PX
+    pixels[:b] = pixels[-b:] = False
+    pixels[:, :b] = pixels[:, -b:] = False
+
+
 def line_evidence(image: np.ndarray, court: Court | None = None,
                   side_contrast: float | None = None, surface_rank: int = 0,
                   ridge: Ridge | None = None, polarity: int = BRIGHT_LINES) -> LineEvidence:
@@ -270,13 +291,7 @@ def line_evidence(image: np.ndarray, court: Court | None = None,
         dark = ridge.dark > ridge.bright
         strength = np.maximum(ridge.bright, ridge.dark)
         which = np.where(dark, ridge.which_dark, ridge.which)
-    inside = strength[field_mask][::7]  # a robust spread needs no more than a sample
-    if inside.size:
-        med = float(np.median(inside))
-        mad = float(np.median(np.abs(inside - med))) + 1e-6
-        threshold = max(RIDGE_MIN, med + RIDGE_K * 1.4826 * mad)
-    else:
-        threshold = math.inf
+    threshold = robust_threshold(strength, field_mask, RIDGE_K, RIDGE_MIN)
     candidates = (strength > threshold) & field_mask
     if dark is not None:
         # with both polarities, a dark line's two light flanks are bright ridges beside its
@@ -296,10 +311,7 @@ def line_evidence(image: np.ndarray, court: Court | None = None,
         ys, xs = mask_nonzero(pixels)
         scale = np.asarray(RIDGE_SCALES, np.float32)[which]
         pixels[ys, xs] = darker_on_both_sides(smooth, ys, xs, normal, scale, side_contrast)
-    # the frame's own border (and black bars) ring the blur: no court line there
-    b = BORDER_PX
-    pixels[:b] = pixels[-b:] = False
-    pixels[:, :b] = pixels[:, -b:] = False
+    clear_border(pixels)
     distance = cv2.distanceTransform((~pixels).astype(np.uint8), cv2.DIST_L2, 3)
     return LineEvidence(strength, pixels, field_mask, distance, normal,
                         smooth if colour else None, polarity)

@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
-from .result import CAMERA_STATUSES, FrameResult
+from .result import FrameResult
 
 #: a camera less likely than this to be right is ``uncertain`` (``--min-confidence``)
 MIN_CONFIDENCE = 0.5
@@ -58,7 +58,7 @@ def confidence(matched_fraction: float, explained_fraction: float | None,
 def judged(result: FrameResult, min_confidence: float = MIN_CONFIDENCE) -> FrameResult:
     """The result with its camera's :func:`confidence` and the status that gives: ``ok`` at
     ``min_confidence`` or more, else ``uncertain``; a result without a camera as it is."""
-    if result.status not in CAMERA_STATUSES or result.camera is None:
+    if not result.has_camera:
         return result
     focal_std = result.std.get("focal_px")
     p = confidence(result.matched_fraction, result.explained_fraction,

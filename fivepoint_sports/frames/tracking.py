@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import cv2
@@ -75,19 +74,6 @@ def _working_gray(image: np.ndarray, principal_point: np.ndarray | None = None
     gray = image if image.ndim == 2 else cv2.cvtColor(image, cv2.COLOR_BGR2GRAY)
     gray, pp, scale = at_working_size(gray, principal_point)
     return gray.astype(np.float32), pp, scale
-
-
-class _Lazy:
-    """A value computed on first use (the colour frame at the working size, which only a cold
-    detection needs)."""
-
-    def __init__(self, make: Callable[[], np.ndarray]) -> None:
-        self._make, self._value = make, None
-
-    def __call__(self) -> np.ndarray:
-        if self._value is None:
-            self._value = self._make()
-        return self._value
 
 
 def shot_thumbnail(image: np.ndarray) -> np.ndarray:
@@ -191,7 +177,10 @@ class Tracker:
         # tracked at the size the cold detector works at (its search distances are pixels); the
         # colour frame is resized only for a cold detection
         gray, self._pp, scale = _working_gray(image, self.principal_point)
-        colour = _Lazy(lambda: image if scale == 1.0 else to_working_size(image, scale))
+
+        def colour() -> np.ndarray:  # (a step detects cold at most once: made when it does)
+            return image if scale == 1.0 else to_working_size(image, scale)
+
         thumb = _thumbnail(gray)
         cut = is_cut(self._thumb, thumb)
         self._thumb = thumb
