@@ -12,6 +12,8 @@ was fitted on the real sets of ``../shared/data`` (WC14, VNL, tennis, Bundesliga
 basketball_gasby, and their frames calibrated with other sports' courts: 969 cameras, 139 of
 them wrong), with the fits that match as little as :data:`.MIN_SHORT_FRACTION` kept; see
 :data:`CONFIDENCE_WEIGHTS` for what it gives and, left out set by set, how it carries over.
+Besides, a camera no broadcast could have (its lens under :data:`MIN_CAMERA_HEIGHT_M`) is never
+trusted, however well its court fits the lines.
 """
 
 from __future__ import annotations
@@ -34,6 +36,13 @@ MIN_CONFIDENCE = 0.5
 #: told only in part. Without the rival ratio: 5 wrong, 21 right made uncertain, 31 wrong-court
 #: cameras ok
 CONFIDENCE_WEIGHTS = (11.98, 5.61, -1.06, -1.58, -12.68)
+#: a camera lower than this (m, its centre above the court plane) is implausible: a broadcast
+#: camera stands on a tripod, a shoulder or a rail, and one lower sees the court at a grazing
+#: angle. The real sets' right cameras stand 2.7 m high or more (basketball_gasby's courtside
+#: camera; WC14 12 m, tennis 4.7 m); of the cameras fitted with another sport's court, 4 of the
+#: 36 that reached ``ok`` stood 0.5-0.8 m high (a tennis court laid on a pitch's lines, a
+#: badminton court on a tennis court's)
+MIN_CAMERA_HEIGHT_M = 1.0
 #: the rival ratio taken where the search kept none (a camera computed elsewhere)
 NO_RIVAL = 0.0
 #: the focal length's relative standard deviation taken where the lines give none (they do
@@ -57,11 +66,14 @@ def confidence(matched_fraction: float, explained_fraction: float | None,
 
 def judged(result: FrameResult, min_confidence: float = MIN_CONFIDENCE) -> FrameResult:
     """The result with its camera's :func:`confidence` and the status that gives: ``ok`` at
-    ``min_confidence`` or more, else ``uncertain``; a result without a camera as it is."""
+    ``min_confidence`` or more, else ``uncertain``; a result without a camera as it is. A
+    camera under :data:`MIN_CAMERA_HEIGHT_M` has confidence 0."""
     if not result.has_camera:
         return result
     focal_std = result.std.get("focal_px")
     p = confidence(result.matched_fraction, result.explained_fraction,
                    None if focal_std is None else focal_std / result.camera.focal_px,
                    result.checks.get("rival_ratio", NO_RIVAL))
+    if result.camera.centre[2] < MIN_CAMERA_HEIGHT_M:
+        p = 0.0
     return replace(result, confidence=p, status="ok" if p >= min_confidence else "uncertain")

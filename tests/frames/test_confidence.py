@@ -58,6 +58,17 @@ def test_judged_keeps_the_camera_and_says_whether_to_trust_it() -> None:
     assert judged(none) is none and none.confidence is None
 
 
+def test_a_camera_no_broadcast_could_have_is_never_trusted() -> None:
+    # the same fit, its camera 0.6 m and 3 m above the court (a low courtside camera)
+    std = {"focal_px": 20.0}
+    for height, trusted in ((0.6, False), (3.0, True)):
+        camera = Camera.look_at([0.0, -20.0, height], [0.0, 0.0, 0.0], 1500.0, [640.0, 360.0])
+        fit = judged(FrameResult("ok", camera, "homography", matched_fraction=0.95,
+                                 explained_fraction=0.9, std=std))
+        assert fit.ok is trusted and fit.has_camera
+        assert (fit.confidence == 0.0) is not trusted
+
+
 def test_a_calibrated_sample_is_sure_and_a_demanding_minimum_makes_it_uncertain() -> None:
     image = cv2.imread(str(SAMPLES / "tennis_frame.jpg"))
     court = load_court("tennis")
