@@ -6,7 +6,7 @@ suppression across the ridge: :class:`LineEvidence`.
 
 Dark lines on a light floor (some indoor courts) are the bright ridges of the frame turned over
 (``polarity``, :func:`line_polarities`: the court model's line colour against its surfaces'
-says which to look for first).
+says which to look for first; the other, and either, come next).
 
 Reference: Steger, "An unbiased detector of curvilinear structures", PAMI 1998.
 """
@@ -172,17 +172,18 @@ def _luminance(rgb: tuple[float, float, float]) -> float:
     return 0.299 * rgb[0] + 0.587 * rgb[1] + 0.114 * rgb[2]
 
 
-def line_polarities(court: Court | None) -> tuple[int, int]:
+def line_polarities(court: Court | None) -> tuple[int, int, int]:
     """The line polarities to look for, in order: first the one the court model says (its
-    ``line_colour`` lighter or darker than its surfaces' playing colours, on average), then
-    either (a floor painted otherwise than the model's: dark lines on a light grey floor for a
-    court whose rules say white, or light and dark woods with lines of the other's tone)."""
+    ``line_colour`` lighter or darker than its surfaces' playing colours, on average), then the
+    other (a floor painted otherwise than the model's: the thin dark lines of some EuroLeague
+    floors, where the rules' white lines show as two bright flanks a line's width apart), then
+    either (light and dark woods with lines of the other's tone)."""
     if court is None or not court.surfaces:
-        return BRIGHT_LINES, EITHER_LINES
+        return BRIGHT_LINES, DARK_LINES, EITHER_LINES
     surface = np.mean([_luminance(s.playing) for s in court.surfaces.values()])
     if _luminance(court.line_colour) >= surface:
-        return BRIGHT_LINES, EITHER_LINES
-    return DARK_LINES, EITHER_LINES
+        return BRIGHT_LINES, DARK_LINES, EITHER_LINES
+    return DARK_LINES, BRIGHT_LINES, EITHER_LINES
 
 
 def _normals_at(which: np.ndarray, hessians: list[tuple[np.ndarray, ...]], ys: np.ndarray,

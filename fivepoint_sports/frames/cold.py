@@ -3,9 +3,10 @@ off-plane reference point, and Chen's five-point solve over all the points found
 
 ``calibrate_image`` runs, in order: line pixels and lines (:mod:`fivepoint_sports.detect`) on
 the playing surface of the frame's most common colour (when that gives no court, of the next
-colours; and when none does, the most common again for lines of either polarity: dark lines
-on a light floor where the court model says white, :func:`.line_polarities`; and last the
-colour edges of the painted areas the lines bound, :mod:`.detect.edges`), the court
+colours; and while no fit is trusted, the most common again for lines of the other polarity
+and of either: dark lines on a light floor where the court model says white,
+:func:`.line_polarities`; and last the colour edges of the painted areas the lines bound,
+:mod:`.detect.edges`), the court
 model's registration and its sub-pixel refinement against the line pixels
 (:mod:`fivepoint_sports.register`; when no surface fits, the first is looked at again:
 :data:`MAX_LOOKS`), the keypoints the image confirms, the off-plane points measured where the
@@ -154,8 +155,8 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
     scale = 1.0  # (where the frame cannot even be resized, there is nothing to map back)
     try:
         image, pp, scale = at_working_size(image, principal_point)
-        result = judged(_calibrate(image, court, pp, model, _Fit(find_reference, lens),
-                                   keep_debug), min_confidence)
+        result = _calibrate(image, court, pp, model, _Fit(find_reference, lens), keep_debug,
+                            min_confidence)
     except (cv2.error, np.linalg.LinAlgError, FloatingPointError) as exc:
         # a numerical dead end in some corner of the search is a failed frame, not a crash
         result = FrameResult("error", debug={"error": f"{type(exc).__name__}: {exc}"})
@@ -174,26 +175,29 @@ class _Fit:
 
 
 def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLines | None,
-               options: _Fit, keep_debug: bool) -> FrameResult:
+               options: _Fit, keep_debug: bool, min_confidence: float = MIN_CONFIDENCE
+               ) -> FrameResult:
     """The frame's lines looked for with the polarity the court says first (bright lines on a
-    darker floor for the bundled courts), then, when they give no court, lines of either
-    polarity (:func:`.line_polarities`) on the most common surface colour only, and last the
-    colour edges of the painted areas (:func:`.edge_evidence`: lines too thin or too faint to
-    show as ridges, along a key or a three-point area painted another tone; on
-    basketball_gasby 96 -> 102 of 137 frames calibrated, none wrong; never reached on the
-    other real sets, whose frames all fit before)."""
+    darker floor for the bundled courts), then, while no fit is trusted (:func:`.judged` with
+    ``min_confidence``), with the other polarity and with either (:func:`.line_polarities`) on
+    the most common surface colour only, and last as the colour edges of the painted areas
+    (:func:`.edge_evidence`: lines too thin or too faint to show as ridges, along a key or a
+    three-point area painted another tone). Where none is trusted, the most confident camera
+    found. On basketball_gasby's EuroLeague frames, whose thin lines are dark on light wood,
+    the other polarity and going on past an untrusted fit: 7 -> 13 of 40 calibrated, none
+    wrong."""
     model = model or model_lines(court)
-    failed = []
+    fits = []
     for k, polarity in enumerate(line_polarities(court) + (EDGE_LINES,)):
-        fit = _calibrate_polarity(image, court, pp, model, options, keep_debug, polarity,
-                                  SURFACE_CANDIDATES if k == 0 else 1)
+        fit = judged(_calibrate_polarity(image, court, pp, model, options, keep_debug, polarity,
+                                         SURFACE_CANDIDATES if k == 0 else 1), min_confidence)
         if fit.ok:
             return fit
-        failed.append(fit)
-    short = [fit for fit in failed if fit.has_camera]
-    if short:  # no fit matched enough: the best of those that matched less
-        return max(short, key=lambda fit: fit.matched_fraction)
-    return failed[0]  # why the court's own polarity failed is what a failed frame reports
+        fits.append(fit)
+    doubted = [fit for fit in fits if fit.has_camera]
+    if doubted:  # no fit is trusted: the most confident of those found
+        return max(doubted, key=lambda fit: fit.confidence or 0.0)
+    return fits[0]  # why the court's own polarity failed is what a failed frame reports
 
 
 def _calibrate_polarity(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLines,

@@ -566,9 +566,9 @@ def test_dark_lines_are_the_ridges_of_the_turned_frame() -> None:
 
 def test_line_polarities_follow_the_court_model() -> None:
     court = load_court("basketball")
-    assert line_polarities(court) == (BRIGHT_LINES, EITHER_LINES)
+    assert line_polarities(court) == (BRIGHT_LINES, DARK_LINES, EITHER_LINES)
     painted = replace(court, line_colour=(30, 30, 30))
-    assert line_polarities(painted) == (DARK_LINES, EITHER_LINES)
+    assert line_polarities(painted) == (DARK_LINES, BRIGHT_LINES, EITHER_LINES)
     with pytest.raises(ValueError, match="polarity"):
         oriented_gray(np.zeros((8, 8), np.uint8), 3)
     gray = np.arange(6, dtype=np.float32).reshape(2, 3)

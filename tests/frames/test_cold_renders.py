@@ -11,7 +11,7 @@ from conftest import rotation_error_deg
 
 from fivepoint_sports import load_court
 from fivepoint_sports.courts.model import Court, Surface
-from fivepoint_sports.detect.pixels import DARK_LINES, EDGE_LINES, EITHER_LINES
+from fivepoint_sports.detect.pixels import DARK_LINES, EDGE_LINES
 from fivepoint_sports.frames.cold import calibrate_image
 from fivepoint_sports.frames.tracking import Tracker
 from fivepoint_sports.synth.camera_paths import broadcast_camera_path
@@ -93,15 +93,15 @@ def _dark_lined(sport: str) -> Court:
 @pytest.mark.parametrize(("sport", "seed", "frame"), [("basketball", 6, 60), ("badminton", 7, 30)])
 def test_dark_lines_on_a_light_floor(sport: str, seed: int, frame: int) -> None:
     # found first with the model that says so (dark lines), and with the bundled court (white
-    # lines) too: its bright lines give no court there, lines of either polarity do
+    # lines) too: its bright lines give no court there, the other polarity's do
     painted = _dark_lined(sport)
     path = broadcast_camera_path(painted, frame + 1, seed=seed, cuts=False)
     truth = path.cameras[frame]
     image, _ = render_frame(painted, truth, (1280, 720), seed=seed, time_s=frame / path.fps)
-    for court, polarity in ((painted, DARK_LINES), (load_court(sport), EITHER_LINES)):
+    for court in (painted, load_court(sport)):
         result = calibrate_image(image, court)
         assert result.ok, result.status
-        assert result.line_polarity == polarity
+        assert result.line_polarity == DARK_LINES
         assert abs(result.camera.focal_px / truth.focal_px - 1) < 0.02
         assert rotation_error_deg(result.camera.R, truth.R) < 0.3
 
