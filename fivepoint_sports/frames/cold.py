@@ -3,8 +3,8 @@ off-plane reference point, and Chen's five-point solve over all the points found
 
 ``calibrate_image`` runs, in order: line pixels and lines (:mod:`fivepoint_sports.detect`) on
 the playing surface of the frame's most common colour (when that gives no court, of the next
-colours; and while no fit is trusted, the most common again for lines of the other polarity
-and of either: dark lines on a light floor where the court model says white,
+colours; and when none does, the most common again for lines of the other polarity and of
+either: dark lines on a light floor where the court model says white,
 :func:`.line_polarities`; and last the colour edges of the painted areas the lines bound,
 :mod:`.detect.edges`), the court
 model's registration and its sub-pixel refinement against the line pixels
@@ -155,8 +155,8 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
     scale = 1.0  # (where the frame cannot even be resized, there is nothing to map back)
     try:
         image, pp, scale = at_working_size(image, principal_point)
-        result = _calibrate(image, court, pp, model, _Fit(find_reference, lens), keep_debug,
-                            min_confidence)
+        result = judged(_calibrate(image, court, pp, model, _Fit(find_reference, lens),
+                                   keep_debug), min_confidence)
     except (cv2.error, np.linalg.LinAlgError, FloatingPointError) as exc:
         # a numerical dead end in some corner of the search is a failed frame, not a crash
         result = FrameResult("error", debug={"error": f"{type(exc).__name__}: {exc}"})
@@ -175,29 +175,31 @@ class _Fit:
 
 
 def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLines | None,
-               options: _Fit, keep_debug: bool, min_confidence: float = MIN_CONFIDENCE
-               ) -> FrameResult:
+               options: _Fit, keep_debug: bool) -> FrameResult:
     """The frame's lines looked for with the polarity the court says first (bright lines on a
-    darker floor for the bundled courts), then, while no fit is trusted (:func:`.judged` with
-    ``min_confidence``), with the other polarity and with either (:func:`.line_polarities`) on
-    the most common surface colour only, and last as the colour edges of the painted areas
-    (:func:`.edge_evidence`: lines too thin or too faint to show as ridges, along a key or a
-    three-point area painted another tone). Where none is trusted, the most confident camera
-    found. On basketball_gasby's EuroLeague frames, whose thin lines are dark on light wood,
-    the other polarity and going on past an untrusted fit: 7 -> 13 of 40 calibrated, none
-    wrong."""
+    darker floor for the bundled courts), then, when they give no court, with the other
+    polarity and with either (:func:`.line_polarities`) on the most common surface colour
+    only, and last as the colour edges of the painted areas (:func:`.edge_evidence`: lines too
+    thin or too faint to show as ridges, along a key or a three-point area painted another
+    tone). On basketball_gasby's EuroLeague frames, whose thin lines are dark on light wood,
+    the other polarity: 7 -> 12 of 40 calibrated, none wrong.
+
+    A fit that matches enough of the court ends the looks even where its confidence is low:
+    going on to the most confident of all the looks' fits calibrated one EuroLeague frame more
+    but made 24 more of the 122 wrong-court cameras ``ok`` (more looks, more chances for a wrong
+    fit to look sure) and the real sets' wrong cameras among the trusted 0.84 -> 1.07 %."""
     model = model or model_lines(court)
-    fits = []
+    failed = []
     for k, polarity in enumerate(line_polarities(court) + (EDGE_LINES,)):
-        fit = judged(_calibrate_polarity(image, court, pp, model, options, keep_debug, polarity,
-                                         SURFACE_CANDIDATES if k == 0 else 1), min_confidence)
+        fit = _calibrate_polarity(image, court, pp, model, options, keep_debug, polarity,
+                                  SURFACE_CANDIDATES if k == 0 else 1)
         if fit.ok:
             return fit
-        fits.append(fit)
-    doubted = [fit for fit in fits if fit.has_camera]
-    if doubted:  # no fit is trusted: the most confident of those found
-        return max(doubted, key=lambda fit: fit.confidence or 0.0)
-    return fits[0]  # why the court's own polarity failed is what a failed frame reports
+        failed.append(fit)
+    short = [fit for fit in failed if fit.has_camera]
+    if short:  # no fit matched enough: the best of those that matched less
+        return max(short, key=lambda fit: fit.matched_fraction)
+    return failed[0]  # why the court's own polarity failed is what a failed frame reports
 
 
 def _calibrate_polarity(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLines,
