@@ -167,7 +167,8 @@ TARGETS = {
 CSV_FIELDS = (
     "dataset", "frame", "status", "error", "method", "time_ms", "n_points", "reproj_rms_px",
     "matched_fraction", "explained_fraction", "line_polarity", "std_focal_px", "width", "height",
-    "wrong", "confidence", "check_lines_confirmed", "check_rival_ratio",
+    "wrong", "confidence", "check_lines_confirmed", "check_rival_ratio", "check_surface_covered",
+    "check_court_on_surface",
     "focal_px", "cam_x", "cam_y", "cam_z", "pan_deg", "tilt_deg", "roll_deg", "k1",
     "iou_part", "iou_whole", "iou_court", "iou_paint", "iou_three_point", "iou_centre_circle",
     "goal_in_view", "focal_rel_err", "position_err_m",

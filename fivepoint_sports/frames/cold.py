@@ -36,7 +36,7 @@ from ..detect.vanishing import court_families
 from ..errors import DegenerateConfigurationError
 from ..register.matching import LineMatches, match_samples, ridge_floor
 from ..register.model import ModelLines, large_circles, model_lines
-from ..register.scoring import explained_share, surface_agreement
+from ..register.scoring import court_on_surface, explained_share, surface_agreement
 from ..register.search import Registration, canonical_camera, register_court
 from ..solve.covariance import line_sample_variance
 from ..solve.from_points import calibrate_points
@@ -317,11 +317,22 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
     explained = explained_share(camera, court, np.round(line_px), evidence.shape)
     status = "ok" if fraction >= MIN_MATCHED_FRACTION else "uncertain"  # (short: a fallback)
     checks = {"lines_confirmed": confirmed_line_share(camera, matches, model, evidence.shape),
-              "rival_ratio": rival}
+              "rival_ratio": rival, **_surface_checks(camera, evidence, court)}
     return done(FrameResult(status, camera, method, keypoints, refs, residual_rms(camera, matches),
                             fraction, std=line_fit_std(camera, matches, lens=options.lens),
                             line_polarity=evidence.polarity, explained_fraction=explained,
                             checks=checks))
+
+
+def _surface_checks(camera: Camera, evidence: LineEvidence, court: Court) -> dict[str, float]:
+    """How the camera's court agrees with the playing surface found: the share of the surface
+    the court covers (``surface_covered``, :func:`.surface_agreement` without surroundings) and
+    the share of the court in view that lies on the surface (``court_on_surface``,
+    :func:`.court_on_surface`). Another sport's court, of another size, fits some of a frame's
+    lines but not the floor's outline."""
+    covered = surface_agreement(camera.homography[None], evidence, court, grid=18, margin=0.0)
+    return {"surface_covered": float(covered[0]),
+            "court_on_surface": court_on_surface(camera, evidence.field, court)}
 
 
 def _registered(evidence: LineEvidence, families: tuple[list[ImageLine], list[ImageLine]],

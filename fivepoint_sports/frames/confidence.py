@@ -2,18 +2,21 @@
 status it gives (``ok`` at :data:`MIN_CONFIDENCE` or more, else ``uncertain``: the camera is
 kept in the row, not thrown away).
 
-The probability is a logistic function of four things a cold fit knows of itself: the share of
+The probability is a logistic function of six things a cold fit knows of itself: the share of
 the court's samples in view that found a line (``matched_fraction``), the share of the frame's
 line pixels on and about the court that the court explains (``explained_fraction``), how well
-the lines fix the focal length (its standard deviation over itself, on a log scale), and how
+the lines fix the focal length (its standard deviation over itself, on a log scale), how
 close the search's best other camera came (``checks["rival_ratio"]``: its score over the
-chosen one's, 1.5 at most, and 1.5 where the chosen one's is not positive). It
-was fitted on the real sets of ``../shared/data`` (WC14, VNL, tennis, Bundesliga,
-basketball_gasby, and their frames calibrated with other sports' courts: 969 cameras, 139 of
-them wrong), with the fits that match as little as :data:`.MIN_SHORT_FRACTION` kept; see
-:data:`CONFIDENCE_WEIGHTS` for what it gives and, left out set by set, how it carries over.
-Besides, a camera no broadcast could have (its lens under :data:`MIN_CAMERA_HEIGHT_M`) is never
-trusted, however well its court fits the lines.
+chosen one's, 1.5 at most, and 1.5 where the chosen one's is not positive), and how the court
+agrees with the outline of the playing surface found: the share of the surface it covers
+(``checks["surface_covered"]``) and the share of the court in view that lies on it
+(``checks["court_on_surface"]``; another sport's court, of another size, fits some of a
+frame's lines but not the floor). It was fitted on the real sets of ``../shared/data`` (WC14,
+VNL, tennis, Bundesliga, basketball_gasby, and their frames calibrated with other sports'
+courts: 967 cameras, 130 of them wrong), with the fits that match as little as
+:data:`.MIN_SHORT_FRACTION` kept; see :data:`CONFIDENCE_WEIGHTS` for what it gives and, left
+out set by set, how it carries over. Besides, a camera no broadcast could have (its lens under
+:data:`MIN_CAMERA_HEIGHT_M`) is never trusted, however well its court fits the lines.
 """
 
 from __future__ import annotations
@@ -27,15 +30,20 @@ from .result import FrameResult
 MIN_CONFIDENCE = 0.5
 
 #: the logistic's weights of (matched fraction, explained share, ln(std_focal / focal), rival
-#: ratio) and its constant. At 0.5 on the sets it was fitted on (``benchmarks/real_data.py``'s
-#: per-frame rows, the registration gate at 0.40): ok and wrong 13 -> 6 of 847 real frames
-#: with a camera (dfl 7 -> 3, tennis 3 -> 2, VNL 3 -> 1), right frames made uncertain 14
-#: (basketball 13, dfl 1); each set left out of the fit and judged by the others' fit: 6 wrong
-#: and 33 right made uncertain (dfl 7, basketball 26, the others 0). Frames given another
-#: sport's court: 23 of 122 cameras stay ok (112 with that set left out): the wrong court is
-#: told only in part. Without the rival ratio: 5 wrong, 21 right made uncertain, 31 wrong-court
-#: cameras ok
-CONFIDENCE_WEIGHTS = (11.98, 5.61, -1.06, -1.58, -12.68)
+#: ratio, surface covered, court on the surface) and its constant, fitted by maximum likelihood
+#: (``benchmarks/real_data.py``'s per-frame rows at e3f7f20 with the two surface checks, the
+#: cameras under MIN_CAMERA_HEIGHT_M left out). At 0.5, against the four-input weights before
+#: (11.98, 5.61, -1.06, -1.58, -12.68): the real sets' wrong cameras among the trusted 7 of 835
+#: (0.84 %) -> 6 of 831 (0.72 %; tennis 2 -> 1), right cameras made uncertain 9 -> 12 (dfl 0 ->
+#: 2, basketball 9 -> 10), frames given another sport's court and trusted 31 -> 15 of 116. Each
+#: set left out of the fit and judged by the others' fit: 6 of 819 wrong trusted (0.73 %), 24
+#: right made uncertain (dfl 4, basketball 20), 27 wrong-court cameras trusted (35 with the four
+#: inputs alone, refitted the same way)
+CONFIDENCE_WEIGHTS = (14.83, 7.51, -0.78, -1.12, 5.81, 4.57, -24.03)
+#: the surface checks taken where a camera was computed without them: the real sets' right
+#: cameras' medians
+TYPICAL_SURFACE_COVERED = 0.78
+TYPICAL_COURT_ON_SURFACE = 1.0
 #: a camera lower than this (m, its centre above the court plane) is implausible: a broadcast
 #: camera stands on a tripod, a shoulder or a rail, and one lower sees the court at a grazing
 #: angle. The real sets' right cameras stand 2.7 m high or more (basketball_gasby's courtside
@@ -51,7 +59,9 @@ UNFIXED_FOCAL_STD = 1.0
 
 
 def confidence(matched_fraction: float, explained_fraction: float | None,
-               focal_std_rel: float | None, rival_ratio: float = NO_RIVAL) -> float:
+               focal_std_rel: float | None, rival_ratio: float = NO_RIVAL,
+               surface_covered: float = TYPICAL_SURFACE_COVERED,
+               court_on_surface: float = TYPICAL_COURT_ON_SURFACE) -> float:
     """The probability (0-1) that a camera fitted so is right (see :data:`CONFIDENCE_WEIGHTS`);
     an unknown explained share counts as a half, an unknown focal error as
     :data:`UNFIXED_FOCAL_STD`."""
@@ -59,8 +69,9 @@ def confidence(matched_fraction: float, explained_fraction: float | None,
         else explained_fraction
     rel = focal_std_rel if focal_std_rel is not None and math.isfinite(focal_std_rel) \
         and focal_std_rel > 0 else UNFIXED_FOCAL_STD
-    wm, we, wf, wr, w0 = CONFIDENCE_WEIGHTS
-    z = wm * matched_fraction + we * explained + wf * math.log(rel) + wr * rival_ratio + w0
+    wm, we, wf, wr, ws, wc, w0 = CONFIDENCE_WEIGHTS
+    z = wm * matched_fraction + we * explained + wf * math.log(rel) + wr * rival_ratio \
+        + ws * surface_covered + wc * court_on_surface + w0
     return 1.0 / (1.0 + math.exp(-z)) if z > -50 else 0.0
 
 
@@ -73,7 +84,9 @@ def judged(result: FrameResult, min_confidence: float = MIN_CONFIDENCE) -> Frame
     focal_std = result.std.get("focal_px")
     p = confidence(result.matched_fraction, result.explained_fraction,
                    None if focal_std is None else focal_std / result.camera.focal_px,
-                   result.checks.get("rival_ratio", NO_RIVAL))
+                   result.checks.get("rival_ratio", NO_RIVAL),
+                   result.checks.get("surface_covered", TYPICAL_SURFACE_COVERED),
+                   result.checks.get("court_on_surface", TYPICAL_COURT_ON_SURFACE))
     if result.camera.centre[2] < MIN_CAMERA_HEIGHT_M:
         p = 0.0
     return replace(result, confidence=p, status="ok" if p >= min_confidence else "uncertain")

@@ -44,8 +44,10 @@ class FrameResult:
     (:func:`.explained_share`; for a tracked frame, that of its shot's cold start);
     ``confidence`` the probability (0-1) that the camera is right (:func:`.confidence`; None
     without a camera); ``checks`` what a cold fit's self-checks measured: ``lines_confirmed``
-    (:func:`.confirmed_line_share`) and ``rival_ratio``, the score of the best other camera the
-    search found over the chosen one's (0 without one).
+    (:func:`.confirmed_line_share`), ``rival_ratio``, the score of the best other camera the
+    search found over the chosen one's (0 without one), ``surface_covered``, the share of the
+    playing surface its court covers, and ``court_on_surface``, the share of its court in view
+    that lies on the surface (:func:`.court_on_surface`).
     """
 
     status: str

@@ -55,6 +55,27 @@ def surface_agreement(Hs: np.ndarray, evidence: LineEvidence, court: Court,
     return inside.mean(axis=1)
 
 
+def court_on_surface(camera: Camera, field: np.ndarray, court: Court, grid: int = 21) -> float:
+    """The share of the court inside its boundary lines (on a grid of ``grid`` rows across its
+    width, as many per metre along it) that ``camera`` puts, where in view, on the playing
+    surface ``field`` (H, W bool): a court laid over the crowd or the boards is not the one the
+    floor shows. A court hidden by what stands in front of it (the front rows before the near
+    sideline) is doubted too: the image cannot tell the two apart. 1 where none of it is in
+    view."""
+    h, w = field.shape
+    cols = max(2, round(grid * court.length / max(court.width, 1e-9)))
+    gx, gy = np.meshgrid(np.linspace(-court.length / 2, court.length / 2, cols),
+                         np.linspace(-court.width / 2, court.width / 2, grid))
+    X = np.column_stack([gx.ravel(), gy.ravel(), np.zeros(gx.size)])
+    uv = camera.project(X)  # (NaN behind the camera)
+    in_view = np.isfinite(uv).all(axis=1) & (uv[:, 0] >= 0) & (uv[:, 0] < w) & \
+        (uv[:, 1] >= 0) & (uv[:, 1] < h)
+    if not in_view.any():
+        return 1.0
+    px = uv[in_view].astype(int)
+    return float(field[px[:, 1], px[:, 0]].mean())
+
+
 def agreement_factor(agreement: np.ndarray) -> np.ndarray:
     """How the surface agreement scales a line score: ``agreement ** AGREEMENT_POWER``."""
     return agreement ** AGREEMENT_POWER

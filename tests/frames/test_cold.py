@@ -68,9 +68,10 @@ def test_half_the_court_hidden() -> None:
     img = draw_frame(court, truth, surface=SURFACES["tennis"], seed=2)
     img[:, 700:] = (40, 45, 50)  # the right part of the frame is stands
     result = calibrate_image(img, court)
-    if result.ok:  # calibrating from what is left is fine; a wrong camera is not
+    if result.has_camera:  # calibrating from what is left is fine; a wrong camera is not
         df, _, dr = _errors(result.camera, truth)
         assert df < 0.03 and dr < 0.5
+        # (a court half over the stands is doubted: the stands could be the floor's edge)
     else:
         assert result.status in ("no_court", "no_fit")
 

@@ -20,16 +20,30 @@ share = st.floats(0.0, 1.0)
 
 
 @settings(max_examples=200, deadline=None)
-@given(share, share, st.floats(1e-4, 1.0), st.floats(0.0, 1.5), st.floats(0.01, 0.5))
+@given(share, share, st.floats(1e-4, 1.0), st.floats(0.0, 1.5), share, share,
+       st.floats(0.01, 0.5))
 def test_confidence_grows_with_what_the_image_confirms(matched: float, explained: float,
                                                         focal_std: float, rival: float,
+                                                        covered: float, on_surface: float,
                                                         step: float) -> None:
-    p = confidence(matched, explained, focal_std, rival)
+    args = (matched, explained, focal_std, rival, covered, on_surface)
+    p = confidence(*args)
     assert 0.0 <= p <= 1.0
-    assert confidence(min(matched + step, 1.0), explained, focal_std, rival) >= p
-    assert confidence(matched, min(explained + step, 1.0), focal_std, rival) >= p
-    assert confidence(matched, explained, focal_std * (1 + step), rival) <= p
-    assert confidence(matched, explained, focal_std, rival + step) <= p  # a rival as good
+    # more of what the image confirms: no less sure; a wider focal error or a closer rival: no
+    # surer
+    up = (min(matched + step, 1.0), min(explained + step, 1.0), focal_std * (1 + step),
+          rival + step, min(covered + step, 1.0), min(on_surface + step, 1.0))
+    for k, sign in enumerate((1, 1, -1, -1, 1, 1)):
+        changed = args[:k] + (up[k],) + args[k + 1:]
+        assert sign * (confidence(*changed) - p) >= 0.0, k
+
+
+def test_a_court_off_the_playing_surface_is_doubted() -> None:
+    # the same lines' fit, its court on the floor found and half of it over the crowd
+    on_floor = confidence(0.7, 0.7, 0.03, 0.0, 0.8, 1.0)
+    assert on_floor > 0.9
+    assert confidence(0.7, 0.7, 0.03, 0.0, 0.8, 0.5) < on_floor
+    assert confidence(0.7, 0.7, 0.03, 0.0, 0.1, 1.0) < MIN_CONFIDENCE < on_floor
 
 
 def test_the_fits_a_broadcast_gives_and_those_it_does_not() -> None:
@@ -74,7 +88,7 @@ def test_a_calibrated_sample_is_sure_and_a_demanding_minimum_makes_it_uncertain(
     court = load_court("tennis")
     result = calibrate_image(image, court)
     assert result.ok and result.confidence > 0.97
-    doubted = calibrate_image(image, court, min_confidence=0.9999)
+    doubted = calibrate_image(image, court, min_confidence=1.0)
     assert doubted.status == "uncertain" and not doubted.ok and doubted.has_camera
     assert np.allclose(doubted.camera.homography / doubted.camera.homography[2, 2],
                        result.camera.homography / result.camera.homography[2, 2])
