@@ -356,3 +356,26 @@ def test_the_court_s_coverage_of_the_surface_tells_a_squeezed_court() -> None:
     assert tight[0] > 0.6 and tight[1] < MIN_COURT_COVERAGE
     loose = surface_agreement(Hs, evidence, court, grid=18)
     assert np.all(loose >= tight)
+
+
+def test_court_on_surface_is_the_share_of_the_court_in_view_on_the_floor() -> None:
+    from fivepoint_sports.camera import Camera
+    from fivepoint_sports.register.scoring import court_on_surface
+
+    court = load_court("tennis")
+    camera = Camera.look_at([0.0, -30.0, 12.0], [0.0, 0.0, 0.0], 1200.0, [640.0, 360.0])
+    corners = camera.project(np.array([[sx * court.length / 2, sy * court.width / 2, 0.0]
+                                       for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))]))
+    floor = np.zeros((720, 1280), np.uint8)
+    cv2.fillConvexPoly(floor, np.round(corners).astype(np.int32), 1)
+    floor = cv2.dilate(floor, np.ones((7, 7), np.uint8))  # grown, as the surface mask is
+    assert court_on_surface(camera, floor.astype(bool), court) == 1.0
+    # the image's right half is stands: the court's half in it (x > 0 projects right of the
+    # centre for this camera) is off the floor
+    half = floor.astype(bool)
+    half[:, 640:] = False
+    assert 0.4 < court_on_surface(camera, half, court) < 0.6
+    assert court_on_surface(camera, np.zeros_like(half), court) == 0.0
+    # a court out of view is not judged
+    away = Camera.look_at([0.0, -30.0, 12.0], [0.0, -60.0, 12.0], 1200.0, [640.0, 360.0])
+    assert court_on_surface(away, half, court) == 1.0
