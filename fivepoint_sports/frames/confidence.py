@@ -33,9 +33,10 @@ MIN_CONFIDENCE = 0.5
 #: ratio, surface covered, court on the surface) and its constant, fitted by maximum likelihood
 #: (``benchmarks/real_data.py``'s per-frame rows at e3f7f20 with the two surface checks, the
 #: cameras under MIN_CAMERA_HEIGHT_M left out). At 0.5, against the four-input weights before
-#: (11.98, 5.61, -1.06, -1.58, -12.68): the real sets' wrong cameras among the trusted 7 of 835
-#: (0.84 %) -> 6 of 831 (0.72 %; tennis 2 -> 1), right cameras made uncertain 9 -> 12 (dfl 0 ->
-#: 2, basketball 9 -> 10), frames given another sport's court and trusted 31 -> 15 of 116. Each
+#: (11.98, 5.61, -1.06, -1.58, -12.68), as the benchmark measured them: the real sets' wrong
+#: cameras among the trusted 7 of 835 -> 7 of 832 (0.84 %; tennis 2 -> 1, VNL 1 -> 2, one at
+#: 0.50), right cameras made uncertain 9 -> 12 (dfl 0 -> 2, basketball 9 -> 10), frames given
+#: another sport's court and trusted 31 -> 16 of 122. Each
 #: set left out of the fit and judged by the others' fit: 6 of 819 wrong trusted (0.73 %), 24
 #: right made uncertain (dfl 4, basketball 20), 27 wrong-court cameras trusted (35 with the four
 #: inputs alone, refitted the same way)
