@@ -330,9 +330,15 @@ def _surface_checks(camera: Camera, evidence: LineEvidence, court: Court) -> dic
     the share of the court in view that lies on the surface (``court_on_surface``,
     :func:`.court_on_surface`). Another sport's court, of another size, fits some of a frame's
     lines but not the floor's outline."""
-    covered = surface_agreement(camera.homography[None], evidence, court, grid=18, margin=0.0)
-    return {"surface_covered": float(covered[0]),
+    return {"surface_covered": _surface_covered(camera, evidence, court),
             "court_on_surface": court_on_surface(camera, evidence.field, court)}
+
+
+def _surface_covered(camera: Camera, evidence: LineEvidence, court: Court) -> float:
+    """The share of the playing surface that the camera's court (inside its boundary lines, no
+    surroundings) covers: :func:`.surface_agreement` on a grid of 18 rows."""
+    return float(surface_agreement(camera.homography[None], evidence, court, grid=18,
+                                   margin=0.0)[0])
 
 
 def _registered(evidence: LineEvidence, families: tuple[list[ImageLine], list[ImageLine]],
@@ -353,9 +359,7 @@ def _registered(evidence: LineEvidence, families: tuple[list[ImageLine], list[Im
     fraction = matched / max(reg.matches.in_view, 1)
     if matched < MIN_MATCHED or fraction < MIN_SHORT_FRACTION:
         return None, fraction, rival
-    coverage = surface_agreement(reg.camera.homography[None], evidence, court, grid=18,
-                                 margin=0.0)[0]
-    if coverage < MIN_COURT_COVERAGE:
+    if _surface_covered(reg.camera, evidence, court) < MIN_COURT_COVERAGE:
         return None, fraction, rival
     return reg, fraction, rival
 

@@ -36,10 +36,9 @@ MIN_CONFIDENCE = 0.5
 #: (11.98, 5.61, -1.06, -1.58, -12.68), as the benchmark measured them: the real sets' wrong
 #: cameras among the trusted 7 of 835 -> 7 of 832 (0.84 %; tennis 2 -> 1, VNL 1 -> 2, one at
 #: 0.50), right cameras made uncertain 9 -> 12 (dfl 0 -> 2, basketball 9 -> 10), frames given
-#: another sport's court and trusted 31 -> 16 of 122. Each
-#: set left out of the fit and judged by the others' fit: 6 of 819 wrong trusted (0.73 %), 24
-#: right made uncertain (dfl 4, basketball 20), 27 wrong-court cameras trusted (35 with the four
-#: inputs alone, refitted the same way)
+#: another sport's court and trusted 31 -> 16 of 122. Each set left out of the fit and judged by
+#: the others' fit: 6 of 819 wrong trusted (0.73 %), 24 right made uncertain (dfl 4, basketball
+#: 20), 27 wrong-court cameras trusted (35 with the four inputs alone, refitted the same way)
 CONFIDENCE_WEIGHTS = (14.83, 7.51, -0.78, -1.12, 5.81, 4.57, -24.03)
 #: the surface checks taken where a camera was computed without them: the real sets' right
 #: cameras' medians

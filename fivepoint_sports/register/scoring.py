@@ -57,7 +57,7 @@ def surface_agreement(Hs: np.ndarray, evidence: LineEvidence, court: Court,
 
 def court_on_surface(camera: Camera, field: np.ndarray, court: Court, grid: int = 21) -> float:
     """The share of the court inside its boundary lines (on a grid of ``grid`` rows across its
-    width, as many per metre along it) that ``camera`` puts, where in view, on the playing
+    width, spaced as closely along it) that ``camera`` puts, where in view, on the playing
     surface ``field`` (H, W bool): a court laid over the crowd or the boards is not the one the
     floor shows. A court hidden by what stands in front of it (the front rows before the near
     sideline) is doubted too: the image cannot tell the two apart. 1 where none of it is in
