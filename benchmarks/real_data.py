@@ -927,6 +927,7 @@ class FrameCsv:
         if self._writer is None:
             return
         res = o.result
+        wrong = is_wrong(o)
         row: dict[str, Any] = {
             "dataset": o.dataset, "frame": o.frame, "status": o.status, "error": o.error,
             "method": getattr(res, "method", ""), "time_ms": o.time_ms,
@@ -938,7 +939,7 @@ class FrameCsv:
             "std_focal_px": (getattr(res, "std", None) or {}).get("focal_px", ""),
             "width": o.image_size[0] if o.image_size else "",
             "height": o.image_size[1] if o.image_size else "",
-            "wrong": "" if is_wrong(o) is None else int(is_wrong(o)),
+            "wrong": "" if wrong is None else int(wrong),
             "confidence": o.confidence,
             **{f"check_{k}": v for k, v in (getattr(res, "checks", None) or {}).items()},
             "iou_part": o.iou_part, "iou_whole": o.iou_whole,
