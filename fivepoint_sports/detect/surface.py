@@ -45,6 +45,15 @@ SURFACE_PEAK_SHARE = 0.1
 #: in the frame's lower half
 GROW_CHROMA = 24.0
 GROW_LIGHT = 20.0
+#: pixels nearly the surface's colour, lighter and paler, join it when their grey-level standard
+#: deviation is below this, twice :data:`SMOOTH_STD`: a spotlight pales a glossy floor, and its
+#: grain and the lights mirrored in it are texture at that scale (the lit centre of the
+#: EuroLeague's Olympiacos floor was left out, and with it the centre circle); a crowd's faces
+#: and clothes are more. Darker pixels are held to SMOOTH_STD: on a pitch, the boards and the
+#: crowd's edge are darker than the grass
+GROW_LIT_STD = 12.0
+#: such pixels join only in parts that touch the surface and cover this share of the frame
+GROW_MIN_PART = 0.01
 #: a grey surface (chroma under this: a grey floor, 6 on the EuroLeague's Partizan frames; the
 #: palest grass seen, WC14's frame 172, has 12, and the rule moved its frame 161 onto a wrong
 #: camera) has its textured pixels within this (L, 0-255) of its lightness, as a grey frame's
@@ -86,7 +95,7 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
         peak = _histogram_peak(hist, rank, 5)
         region = None if peak is None else _large_parts(_chroma_region(lab, smooth, peak))
         if region is not None and region.any():
-            region = _grown(region, lab, smooth, peak)
+            region = _grown(region, lab, gray, smooth, peak)
     mask = np.zeros((full_h, full_w), np.uint8)
     if region is None or not region.any():
         return mask.astype(bool)
@@ -177,19 +186,39 @@ def _large_parts(close: np.ndarray, lower_only: bool = False) -> np.ndarray:
     return np.isin(labels, keep) if keep else np.zeros(small.shape, bool)
 
 
-def _grown(region: np.ndarray, lab: np.ndarray, smooth: np.ndarray, peak: tuple[int, int]
-           ) -> np.ndarray:
-    """The dominant colour's ``region`` (quarter-size bool) grown by hysteresis: the large
-    regions (:func:`_large_parts`) of smooth pixels within :data:`GROW_CHROMA` of its colour
-    and :data:`GROW_LIGHT` of its lightness, each centred in the frame's lower half, join it, as
-    the other tone of a floor of two woods or a bleached painted area of the same wood does
-    (players and painted lines between them part them from the region). Shade, darker, is the
-    shade rule's (:data:`SHADE_HUE_DEG`)."""
+def _grown(region: np.ndarray, lab: np.ndarray, gray: np.ndarray, smooth: np.ndarray,
+           peak: tuple[int, int]) -> np.ndarray:
+    """The dominant colour's ``region`` (quarter-size bool) grown by hysteresis into the pixels
+    within :data:`GROW_CHROMA` of its colour and :data:`GROW_LIGHT` of its lightness: the
+    lighter, paler ones that are fairly smooth (:data:`GROW_LIT_STD`) in parts that touch it
+    (:func:`_touching`), and the large regions (:func:`_large_parts`) of the others and of
+    smooth ones, each centred in the frame's lower half (players and painted lines between
+    them part them from the region). So the other tone of a floor of two woods joins it, and a
+    spotlit, pale, glossy area of the same wood. Shade, darker, is the shade rule's
+    (:data:`SHADE_HUE_DEG`)."""
     light = lab[..., 0].astype(np.float32)
     dl = light - float(np.median(light[region]))
     near = (_chroma_distance2(lab, peak) < GROW_CHROMA**2) & (np.abs(dl) <= GROW_LIGHT) \
-        & smooth & ~region
-    return region | _large_parts(near, lower_only=True)
+        & ~region
+    chroma = np.hypot(lab[..., 1].astype(np.float32) - 128.0,
+                      lab[..., 2].astype(np.float32) - 128.0)
+    peak_chroma = math.hypot(peak[0] * 4 + 2 - 128.0, peak[1] * 4 + 2 - 128.0)
+    # a spotlight's gloss adds its white: lighter and paler, and textured by the grain
+    lit = near & (dl >= 0) & (chroma <= peak_chroma) & _smooth(gray, GROW_LIT_STD)
+    touching = _touching(lit, region)
+    return region | touching | _large_parts((near & smooth | lit) & ~touching, lower_only=True)
+
+
+def _touching(candidates: np.ndarray, region: np.ndarray) -> np.ndarray:
+    """The ``candidates`` (bool) in parts that touch ``region`` (bool), closed over lines and
+    players, and that are not small (:data:`GROW_MIN_PART` of the frame: a few pixels of a
+    grey track at the frame's edge would carry the surface's hull to it)."""
+    disc = cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (5, 5))
+    parts = cv2.morphologyEx(candidates.astype(np.uint8), cv2.MORPH_CLOSE, disc)
+    _, labels, stats, _ = cv2.connectedComponentsWithStats(parts)
+    touch = np.unique(labels[cv2.dilate(region.astype(np.uint8), disc) > 0])
+    keep = touch[(touch > 0) & (stats[touch, cv2.CC_STAT_AREA] >= GROW_MIN_PART * parts.size)]
+    return np.isin(labels, keep) & candidates
 
 
 def surface_margin(shape: tuple[int, ...]) -> int:
@@ -229,12 +258,13 @@ def _row_ends(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return filled, first, last
 
 
-def _smooth(gray: np.ndarray) -> np.ndarray:
+def _smooth(gray: np.ndarray, limit: float = SMOOTH_STD) -> np.ndarray:
     """Pixels of little local texture (grey-level standard deviation in a 5 x 5 window below
-    :data:`SMOOTH_STD`): a playing surface is smooth at this scale, a crowd is not."""
+    ``limit``, :data:`SMOOTH_STD`): a playing surface is smooth at this scale, a crowd is
+    not."""
     mean = cv2.blur(gray, (5, 5))
     var = cv2.blur(gray * gray, (5, 5)) - mean * mean
-    return var < SMOOTH_STD**2
+    return var < limit**2
 
 
 def _histogram_peak(hist: np.ndarray, rank: int, size: int) -> tuple[int, int] | None:
