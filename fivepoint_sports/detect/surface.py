@@ -45,14 +45,16 @@ SURFACE_PEAK_SHARE = 0.1
 #: in the frame's lower half
 GROW_CHROMA = 24.0
 GROW_LIGHT = 20.0
-#: pixels nearly the surface's colour, lighter and paler, join it when their grey-level standard
-#: deviation is below this, twice :data:`SMOOTH_STD`: a spotlight pales a glossy floor, and its
-#: grain and the lights mirrored in it are texture at that scale (the lit centre of the
-#: EuroLeague's Olympiacos floor was left out, and with it the centre circle); a crowd's faces
-#: and clothes are more. Darker pixels are held to SMOOTH_STD: on a pitch, the boards and the
-#: crowd's edge are darker than the grass
-GROW_LIT_STD = 12.0
-#: such pixels join only in parts that touch the surface and cover this share of the frame
+#: pixels nearly the surface's colour on the gloss's line from it (lighter and paler, or darker
+#: and more saturated) join it when their grey-level standard deviation is below this, twice
+#: :data:`SMOOTH_STD`: a spotlight's gloss adds its white to a floor, and there the grain and
+#: the lights mirrored in it are texture at that scale (the lit centre of the EuroLeague's
+#: Olympiacos floor was left out, and with it the centre circle, or the wood beside it when the
+#: lit part was the seed); a crowd's faces and clothes are more. Other pixels are held to
+#: SMOOTH_STD: with them, or with small touching parts, the Bundesliga's surfaces reached the
+#: boards and 3 more frames given another sport's court were trusted
+GROW_GLOSS_STD = 12.0
+#: those pixels join only in parts that touch the surface and cover this share of the frame
 GROW_MIN_PART = 0.01
 #: a grey surface (chroma under this: a grey floor, 6 on the EuroLeague's Partizan frames; the
 #: palest grass seen, WC14's frame 172, has 12, and the rule moved its frame 161 onto a wrong
@@ -189,13 +191,13 @@ def _large_parts(close: np.ndarray, lower_only: bool = False) -> np.ndarray:
 def _grown(region: np.ndarray, lab: np.ndarray, gray: np.ndarray, smooth: np.ndarray,
            peak: tuple[int, int]) -> np.ndarray:
     """The dominant colour's ``region`` (quarter-size bool) grown by hysteresis into the pixels
-    within :data:`GROW_CHROMA` of its colour and :data:`GROW_LIGHT` of its lightness: the
-    lighter, paler ones that are fairly smooth (:data:`GROW_LIT_STD`) in parts that touch it
+    within :data:`GROW_CHROMA` of its colour and :data:`GROW_LIGHT` of its lightness: those on
+    the gloss's line that are fairly smooth (:data:`GROW_GLOSS_STD`) in parts that touch it
     (:func:`_touching`), and the large regions (:func:`_large_parts`) of the others and of
     smooth ones, each centred in the frame's lower half (players and painted lines between
     them part them from the region). So the other tone of a floor of two woods joins it, and a
-    spotlit, pale, glossy area of the same wood. Shade, darker, is the shade rule's
-    (:data:`SHADE_HUE_DEG`)."""
+    spotlit, pale, glossy area of the same wood and the wood beside it, whichever is the seed.
+    Shade, darker and paler, is the shade rule's (:data:`SHADE_HUE_DEG`)."""
     light = lab[..., 0].astype(np.float32)
     dl = light - float(np.median(light[region]))
     near = (_chroma_distance2(lab, peak) < GROW_CHROMA**2) & (np.abs(dl) <= GROW_LIGHT) \
@@ -203,10 +205,11 @@ def _grown(region: np.ndarray, lab: np.ndarray, gray: np.ndarray, smooth: np.nda
     chroma = np.hypot(lab[..., 1].astype(np.float32) - 128.0,
                       lab[..., 2].astype(np.float32) - 128.0)
     peak_chroma = math.hypot(peak[0] * 4 + 2 - 128.0, peak[1] * 4 + 2 - 128.0)
-    # a spotlight's gloss adds its white: lighter and paler, and textured by the grain
-    lit = near & (dl >= 0) & (chroma <= peak_chroma) & _smooth(gray, GROW_LIT_STD)
-    touching = _touching(lit, region)
-    return region | touching | _large_parts((near & smooth | lit) & ~touching, lower_only=True)
+    # a spotlight's gloss adds its white: lighter and paler, or the floor beside it
+    on_line = ((dl >= 0) & (chroma <= peak_chroma)) | ((dl <= 0) & (chroma >= peak_chroma))
+    gloss = near & on_line & _smooth(gray, GROW_GLOSS_STD)
+    touching = _touching(gloss, region)
+    return region | touching | _large_parts((near & smooth | gloss) & ~touching, lower_only=True)
 
 
 def _touching(candidates: np.ndarray, region: np.ndarray) -> np.ndarray:

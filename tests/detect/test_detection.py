@@ -600,18 +600,21 @@ def test_a_floor_of_two_woods_is_one_surface() -> None:
     # the shade rule's darker tones are not this rule's (test_shade_turns_towards_blue)
 
 
-def test_a_spotlit_textured_wood_joins_the_floor() -> None:
-    # a glossy floor whose left half a spotlight bleaches (lighter, a third of the chroma) and
-    # whose grain and mirrored lights make textured, 9.5 grey levels at the surface's scale,
-    # over the smoothness the surface's colour is taken at: it touches the floor, so it is
-    # floor; the smooth dark stands above are not
-    img = _lab_image([(slice(0, 96), slice(None), (30.0, 0.0, 0.0)),
+@pytest.mark.parametrize("textured", ["spotlit", "unlit"])
+def test_a_spotlit_floor_and_the_wood_beside_it_are_one_surface(textured: str) -> None:
+    # a glossy floor whose left half a spotlight pales (lighter, a third of the chroma): the
+    # grain and mirrored lights make one half textured, 9.5 grey levels at the surface's scale,
+    # over the smoothness the surface's colour is taken at, and the other half, smooth, is the
+    # seed. Either way both halves are floor, the blue boards above are not
+    img = _lab_image([(slice(0, 96), slice(None), (35.0, 30.0, -45.0)),
                       (slice(96, None), slice(0, 320), (81.0, -1.0, 7.0)),
                       (slice(96, None), slice(320, None), (75.0, 2.0, 22.0)),
                       (slice(150, 480), slice(300, 340), (20.0, 10.0, -10.0))])
     lab = cv2.cvtColor(img, cv2.COLOR_BGR2LAB).astype(np.float32)
-    grain = np.random.default_rng(3).normal(0, 9.0, (120, 80))
-    lab[96:, :300, 0] += np.repeat(np.repeat(grain, 4, axis=0), 4, axis=1)[96:, :300]
+    grain = np.repeat(np.repeat(np.random.default_rng(3).normal(0, 9.0, (120, 160)), 4, axis=0),
+                      4, axis=1)
+    cols = slice(0, 300) if textured == "spotlit" else slice(340, None)
+    lab[96:, cols, 0] += grain[96:, cols]
     mask = surface_mask(cv2.cvtColor(np.clip(lab, 0, 255).astype(np.uint8), cv2.COLOR_LAB2BGR))
     assert mask[200:460, 20:280].mean() > 0.98
     assert mask[200:460, 360:620].mean() > 0.98
