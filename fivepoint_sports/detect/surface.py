@@ -88,7 +88,8 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
     full_h, full_w = h, w
     image = cv2.resize(image, (w // 4, h // 4), interpolation=cv2.INTER_AREA)
     gray = to_gray(image)
-    smooth = _smooth(gray)
+    variance = _local_variance(gray)
+    smooth = variance < SMOOTH_STD**2
     if image.ndim == 2 or is_grey(image):
         region = _grey_region(gray, smooth, rank)
     else:
@@ -97,7 +98,7 @@ def surface_mask(image: np.ndarray, court: Court | None = None, rank: int = 0) -
         peak = _histogram_peak(hist, rank, 5)
         region = None if peak is None else _large_parts(_chroma_region(lab, smooth, peak))
         if region is not None and region.any():
-            region = _grown(region, lab, gray, smooth, peak)
+            region = _grown(region, lab, variance, peak)
     mask = np.zeros((full_h, full_w), np.uint8)
     if region is None or not region.any():
         return mask.astype(bool)
@@ -135,10 +136,9 @@ def _chroma_histogram(lab: np.ndarray, smooth: np.ndarray) -> np.ndarray:
 def _chroma_region(lab: np.ndarray, smooth: np.ndarray, peak: tuple[int, int]) -> np.ndarray:
     """The pixels of a histogram peak's colour (within :data:`SURFACE_CHROMA`), and the smooth
     ones of its hue in shade or sun."""
-    ia, ib = peak
     close = _chroma_distance2(lab, peak) < SURFACE_CHROMA**2
     # in shade (or sun) a surface's chroma goes with its light, its hue turns a little
-    pa, pb = ia * 4 + 2 - 128.0, ib * 4 + 2 - 128.0
+    pa, pb = _peak_ab(peak)
     peak_chroma = math.hypot(pa, pb)
     if peak_chroma < GREY_CHROMA:
         # a grey floor: a crowd's dark and white clothes are as grey; they are not smooth, and
@@ -164,9 +164,15 @@ def _chroma_region(lab: np.ndarray, smooth: np.ndarray, peak: tuple[int, int]) -
 def _chroma_distance2(lab: np.ndarray, peak: tuple[int, int]) -> np.ndarray:
     """Squared (a, b) distance of every pixel of a Lab image from a chroma-histogram peak's
     colour (the centre of its 4-unit bin)."""
-    da = lab[..., 1].astype(np.float32) - (peak[0] * 4 + 2)
-    db = lab[..., 2].astype(np.float32) - (peak[1] * 4 + 2)
+    pa, pb = _peak_ab(peak)
+    da = lab[..., 1].astype(np.float32) - (pa + 128.0)
+    db = lab[..., 2].astype(np.float32) - (pb + 128.0)
     return da * da + db * db
+
+
+def _peak_ab(peak: tuple[int, int]) -> tuple[float, float]:
+    """The (a, b) chroma (0 at grey) of a chroma-histogram peak: its 4-unit bin's centre."""
+    return peak[0] * 4 + 2 - 128.0, peak[1] * 4 + 2 - 128.0
 
 
 def _large_parts(close: np.ndarray, lower_only: bool = False) -> np.ndarray:
@@ -188,9 +194,10 @@ def _large_parts(close: np.ndarray, lower_only: bool = False) -> np.ndarray:
     return np.isin(labels, keep) if keep else np.zeros(small.shape, bool)
 
 
-def _grown(region: np.ndarray, lab: np.ndarray, gray: np.ndarray, smooth: np.ndarray,
-           peak: tuple[int, int]) -> np.ndarray:
-    """The dominant colour's ``region`` (quarter-size bool) grown by hysteresis into the pixels
+def _grown(region: np.ndarray, lab: np.ndarray, variance: np.ndarray, peak: tuple[int, int]
+           ) -> np.ndarray:
+    """The dominant colour's ``region`` (quarter-size bool, its grey levels' local
+    ``variance``, :func:`_local_variance`) grown by hysteresis into the pixels
     within :data:`GROW_CHROMA` of its colour and :data:`GROW_LIGHT` of its lightness: those on
     the gloss's line that are fairly smooth (:data:`GROW_GLOSS_STD`) in parts that touch it
     (:func:`_touching`), and the large regions (:func:`_large_parts`) of the others and of
@@ -204,11 +211,12 @@ def _grown(region: np.ndarray, lab: np.ndarray, gray: np.ndarray, smooth: np.nda
         & ~region
     chroma = np.hypot(lab[..., 1].astype(np.float32) - 128.0,
                       lab[..., 2].astype(np.float32) - 128.0)
-    peak_chroma = math.hypot(peak[0] * 4 + 2 - 128.0, peak[1] * 4 + 2 - 128.0)
+    peak_chroma = math.hypot(*_peak_ab(peak))
     # a spotlight's gloss adds its white: lighter and paler, or the floor beside it
     on_line = ((dl >= 0) & (chroma <= peak_chroma)) | ((dl <= 0) & (chroma >= peak_chroma))
-    gloss = near & on_line & _smooth(gray, GROW_GLOSS_STD)
+    gloss = near & on_line & (variance < GROW_GLOSS_STD**2)
     touching = _touching(gloss, region)
+    smooth = variance < SMOOTH_STD**2
     return region | touching | _large_parts((near & smooth | gloss) & ~touching, lower_only=True)
 
 
@@ -261,13 +269,11 @@ def _row_ends(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return filled, first, last
 
 
-def _smooth(gray: np.ndarray, limit: float = SMOOTH_STD) -> np.ndarray:
-    """Pixels of little local texture (grey-level standard deviation in a 5 x 5 window below
-    ``limit``, :data:`SMOOTH_STD`): a playing surface is smooth at this scale, a crowd is
-    not."""
+def _local_variance(gray: np.ndarray) -> np.ndarray:
+    """The grey levels' variance in a 5 x 5 window about each pixel: a playing surface is
+    smooth at this scale (under :data:`SMOOTH_STD` squared), a crowd is not."""
     mean = cv2.blur(gray, (5, 5))
-    var = cv2.blur(gray * gray, (5, 5)) - mean * mean
-    return var < limit**2
+    return cv2.blur(gray * gray, (5, 5)) - mean * mean
 
 
 def _histogram_peak(hist: np.ndarray, rank: int, size: int) -> tuple[int, int] | None:
