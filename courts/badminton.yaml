@@ -28,7 +28,8 @@ derived:
   # side lines' centre-line; post thickness is not a rulebook figure (drawing only).
   post_r: 0.02
 
-extent: {length: 13.40, width: 6.10}
+# UNSURE: the Laws set no clear area; BWF hall guidance asks for about 2 m around a court.
+extent: {length: 13.40, width: 6.10, free_zone: 2}
 
 line_colour: [250, 250, 250]        # Law 1: white or yellow
 surfaces:                           # typical colours, not rulebook figures

@@ -49,7 +49,9 @@ derived:
   rim_z: 3.05
   rim_r: 0.45/2
 
-extent: {length: 28, width: 15}
+# UNSURE: FIBA Basketball Equipment asks for a clear area of at least 2 m around the court (the
+# team benches and the scorer's table stand beyond it); taken as the free zone.
+extent: {length: 28, width: 15, free_zone: 2}
 
 line_colour: [250, 250, 250]        # Art. 2.4: lines of the same (preferably white) colour
 surfaces:                           # typical colours, not rulebook figures

@@ -47,7 +47,9 @@ derived:
   rim_z: 10*ft
   rim_r: 9*inch
 
-extent: {length: 94*ft, width: 50*ft}
+# UNSURE: NBA Rule 1 asks for at least 3 ft (preferably 10 ft) of unobstructed space outside the
+# boundary lines; the 3 ft are taken as the free zone.
+extent: {length: 94*ft, width: 50*ft, free_zone: 3*ft}
 
 line_colour: [250, 250, 250]
 surfaces:                           # typical colours, not rulebook figures

@@ -33,7 +33,9 @@ derived:
   net_z: 0.914                      # Rule 1: net 0.914 m high at the centre
   post_r: 0.075                     # Rule 1: net posts at most 15 cm square or in diameter (the maximum)
 
-extent: {length: 23.77, width: 10.97}
+# Rules of Tennis, Appendix (recommended court sizes): at least 6.40 m behind the baselines and
+# 3.66 m beside the sidelines are clear; the smaller is taken all round.
+extent: {length: 23.77, width: 10.97, free_zone: 3.66}
 
 line_colour: [250, 250, 250]
 surfaces:                           # typical colours, not rulebook figures

@@ -46,7 +46,9 @@ derived:
   post_z: 2.55                      # Rule 2.5.1: posts 2.55 m high
   post_r: 0.05                      # not a rulebook figure (drawing only)
 
-extent: {length: 18, width: 9}
+# Rule 1.1: the free zone is at least 3 m wide on all sides (FIVB world competitions: 5 m
+# from the side lines, 6.5 m from the end lines); no camera stands in it during play.
+extent: {length: 18, width: 9, free_zone: 3}
 
 line_colour: [250, 250, 250]
 surfaces:                           # typical colours, not rulebook figures

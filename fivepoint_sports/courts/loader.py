@@ -11,7 +11,9 @@ A court file (``courts/<name>.yaml``, or any path) declares, in the court frame 
 ``derived``
     ``name: expression``, evaluated in order from the parameters and earlier derived values.
 ``extent``
-    ``{length, width}``: the playing area (``Court.length``, ``Court.width``).
+    ``{length, width}``: the playing area (``Court.length``, ``Court.width``); optionally
+    ``free_zone``, the width (m) of the clear area the rulebook keeps around it, where no
+    camera stands (``Court.free_zone``, default 0).
 ``line_colour``, ``surfaces``
     RGB 0-255; ``surfaces: {name: {playing: RGB, surround: RGB}}``, the first is the default.
 ``keypoints``
@@ -352,9 +354,12 @@ class _Builder:
         name = self.text(top["name"], "name")
         parameters = self.parameters(top.get("parameters"))
         self.derived(top.get("derived"))
-        extent = self.fields(top["extent"], "extent", ("length", "width"))
+        extent = self.fields(top["extent"], "extent", ("length", "width"), ("free_zone",))
         length = self.number(extent["length"], "extent.length", positive=True)
         width = self.number(extent["width"], "extent.width", positive=True)
+        free_zone = self.number(extent.get("free_zone", 0), "extent.free_zone")
+        if free_zone < 0:
+            self.fail("extent.free_zone", f"expected a number >= 0, got {free_zone:g}")
         line_colour = self.rgb(top["line_colour"], "line_colour")
         surfaces = self.surfaces(top["surfaces"])
         self.keypoints(top["keypoints"])
@@ -380,6 +385,7 @@ class _Builder:
             line_colour=line_colour,
             length=length,
             width=width,
+            free_zone=free_zone,
             source=path,
         )
 

@@ -135,6 +135,8 @@ class Court:
 
     ``keypoints`` holds every named point, ground keypoints (Z = 0) first, then the points of the
     reference objects; ``point_kinds`` says which: "junction", "end", "spot" or "reference".
+    ``free_zone`` is the width (m) of the clear area around the playing area (``length`` x
+    ``width``) where the rulebook lets nothing stand during play: no camera but one hung above.
     """
 
     name: str
@@ -148,6 +150,7 @@ class Court:
     line_colour: RGB
     length: float
     width: float
+    free_zone: float = 0.0
     source: Path | Traversable | None = None
 
     def __repr__(self) -> str:

@@ -156,7 +156,7 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
     try:
         image, pp, scale = at_working_size(image, principal_point)
         result = judged(_calibrate(image, court, pp, model, _Fit(find_reference, lens),
-                                   keep_debug), min_confidence)
+                                   keep_debug), min_confidence, court)
     except (cv2.error, np.linalg.LinAlgError, FloatingPointError) as exc:
         # a numerical dead end in some corner of the search is a failed frame, not a crash
         result = FrameResult("error", debug={"error": f"{type(exc).__name__}: {exc}"})

@@ -15,8 +15,10 @@ frame's lines but not the floor). It was fitted on the real sets of ``../shared/
 VNL, tennis, Bundesliga, basketball_gasby, and their frames calibrated with other sports'
 courts: 967 cameras, 130 of them wrong), with the fits that match as little as
 :data:`.MIN_SHORT_FRACTION` kept; see :data:`CONFIDENCE_WEIGHTS` for what it gives and, left
-out set by set, how it carries over. Besides, a camera no broadcast could have (its lens under
-:data:`MIN_CAMERA_HEIGHT_M`) is never trusted, however well its court fits the lines.
+out set by set, how it carries over. Besides, a camera no broadcast could have is never trusted,
+however well its court fits the lines (:func:`plausible_position`): its lens under
+:data:`MIN_CAMERA_HEIGHT_M`, or standing where the players run (over the court or its free zone,
+lower than :data:`OVERHEAD_MIN_M`).
 """
 
 from __future__ import annotations
@@ -24,6 +26,8 @@ from __future__ import annotations
 import math
 from dataclasses import replace
 
+from ..camera import Camera
+from ..courts.model import Court
 from .result import FrameResult
 
 #: a camera less likely than this to be right is ``uncertain`` (``--min-confidence``)
@@ -51,6 +55,14 @@ TYPICAL_COURT_ON_SURFACE = 1.0
 #: 36 that reached ``ok`` stood 0.5-0.8 m high (a tennis court laid on a pitch's lines, a
 #: badminton court on a tennis court's)
 MIN_CAMERA_HEIGHT_M = 1.0
+#: a camera over the playing area or its free zone (``Court.free_zone``, where the rulebook lets
+#: nothing stand during play) hangs from the roof or a cable rig, above the clear height the
+#: indoor rulebooks keep over the court (FIVB Rule 1.1: 7 m): one lower stands where the players
+#: run. Of the real sets' frames fitted with another sport's court, 5 of the 16 cameras that
+#: reached ``ok`` stood so (a badminton court laid on a volleyball court's lines puts the camera
+#: 0.4-1.3 m beyond its sidelines, 6 m up; a tennis court on a pitch's, 1.5 m beyond, 2 m up);
+#: no right camera did (the nearest, 2.6 m beyond a basketball sideline, 2.8 m up)
+OVERHEAD_MIN_M = 7.0
 #: the rival ratio taken where the search kept none (a camera computed elsewhere)
 NO_RIVAL = 0.0
 #: the focal length's relative standard deviation taken where the lines give none (they do
@@ -75,10 +87,25 @@ def confidence(matched_fraction: float, explained_fraction: float | None,
     return 1.0 / (1.0 + math.exp(-z)) if z > -50 else 0.0
 
 
-def judged(result: FrameResult, min_confidence: float = MIN_CONFIDENCE) -> FrameResult:
+def plausible_position(camera: Camera, court: Court | None = None) -> bool:
+    """Whether a broadcast camera could stand where ``camera`` does: its centre at least
+    :data:`MIN_CAMERA_HEIGHT_M` above the court plane and, over ``court``'s playing area grown
+    by its free zone, at least :data:`OVERHEAD_MIN_M`."""
+    x, y, z = (float(v) for v in camera.centre)
+    if z < MIN_CAMERA_HEIGHT_M:
+        return False
+    if court is None or z >= OVERHEAD_MIN_M:
+        return True
+    return abs(x) >= court.half_length + court.free_zone or \
+        abs(y) >= court.half_width + court.free_zone
+
+
+def judged(result: FrameResult, min_confidence: float = MIN_CONFIDENCE,
+           court: Court | None = None) -> FrameResult:
     """The result with its camera's :func:`confidence` and the status that gives: ``ok`` at
     ``min_confidence`` or more, else ``uncertain``; a result without a camera as it is. A
-    camera under :data:`MIN_CAMERA_HEIGHT_M` has confidence 0."""
+    camera no broadcast could have (:func:`plausible_position`, on ``court`` when given) has
+    confidence 0."""
     if not result.has_camera:
         return result
     focal_std = result.std.get("focal_px")
@@ -87,6 +114,6 @@ def judged(result: FrameResult, min_confidence: float = MIN_CONFIDENCE) -> Frame
                    result.checks.get("rival_ratio", NO_RIVAL),
                    result.checks.get("surface_covered", TYPICAL_SURFACE_COVERED),
                    result.checks.get("court_on_surface", TYPICAL_COURT_ON_SURFACE))
-    if result.camera.centre[2] < MIN_CAMERA_HEIGHT_M:
+    if not plausible_position(result.camera, court):
         p = 0.0
     return replace(result, confidence=p, status="ok" if p >= min_confidence else "uncertain")

@@ -389,6 +389,8 @@ MALFORMED = [
     (("keypoints", "centre"), [1e300, 0], "keypoints.centre[0]", "within +-1000"),
     (("keypoints", "centre"), [1e6, 0], "keypoints.centre[0]", "within +-1000"),
     (("extent", "width"), 5e4, "extent.width", "within +-1000"),
+    # a free zone of negative width
+    (("extent", "free_zone"), "-1 - length", "extent.free_zone", "expected a number >= 0"),
     # a post top below the ground
     (("objects", 0, "points", "{y}_post_top"), [0, 3.5, -1], "objects[0].points.{y}_post_top.z", "below the court's plane"),
     # a word where a width belongs

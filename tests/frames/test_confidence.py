@@ -6,13 +6,19 @@ from pathlib import Path
 
 import cv2
 import numpy as np
+import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fivepoint_sports import load_court
 from fivepoint_sports.camera import Camera
 from fivepoint_sports.frames.cold import calibrate_image
-from fivepoint_sports.frames.confidence import MIN_CONFIDENCE, confidence, judged
+from fivepoint_sports.frames.confidence import (
+    MIN_CONFIDENCE,
+    confidence,
+    judged,
+    plausible_position,
+)
 from fivepoint_sports.frames.result import FrameResult
 
 SAMPLES = Path(__file__).resolve().parents[2] / "samples"
@@ -81,6 +87,25 @@ def test_a_camera_no_broadcast_could_have_is_never_trusted() -> None:
                                  explained_fraction=0.9, std=std))
         assert fit.ok is trusted and fit.has_camera
         assert (fit.confidence == 0.0) is not trusted
+
+
+@pytest.mark.parametrize(("centre", "trusted"), [
+    ((0.0, -4.0, 6.0), False),    # over volleyball's free zone, 0.5 m beyond the sideline, 6 m up
+    ((0.0, -7.6, 6.0), True),     # beyond the 3 m free zone
+    ((-10.0, -2.0, 2.5), False),  # in the free zone behind the end line
+    ((-12.1, -2.0, 2.5), True),   # beyond it
+    ((0.0, 0.0, 12.0), True),     # hung over the court, above the clear height
+])
+def test_a_camera_where_the_players_run_is_never_trusted(centre: tuple[float, float, float],
+                                                          trusted: bool) -> None:
+    court = load_court("volleyball")
+    assert court.free_zone == 3.0
+    camera = Camera.look_at(list(centre), [0.0, 0.0, 0.0], 1500.0, [640.0, 360.0])
+    assert plausible_position(camera, court) is trusted
+    assert plausible_position(camera)  # without the court, only its height is judged
+    fit = judged(FrameResult("ok", camera, "homography", matched_fraction=0.95,
+                             explained_fraction=0.9, std={"focal_px": 20.0}), court=court)
+    assert fit.ok is trusted and fit.has_camera and (fit.confidence == 0.0) is not trusted
 
 
 def test_a_calibrated_sample_is_sure_and_a_demanding_minimum_makes_it_uncertain() -> None:
