@@ -204,6 +204,9 @@ class Truth:
     regions: dict[str, list[list[float]]] = field(default_factory=dict)
     #: the clip or game a still comes from
     group: str = ""
+    #: the labels were a mirror image of the court (:func:`mirrored_labels`), and ``points_m``
+    #: is their reflection across the long axis
+    mirrored: bool = False
 
 
 @dataclass
@@ -349,6 +352,8 @@ class FrameOutcome:
     image_size: tuple[int, int] | None = None
     group: str = ""
     confidence: float = float("nan")
+    #: scored against its labels' reflection (:func:`mirrored_labels`)
+    mirrored_labels: bool = False
 
     @property
     def ok(self) -> bool:
@@ -627,10 +632,23 @@ POINT_SETS = {
 WRONG_POINT_SHARE = 0.01
 
 
+def mirrored_labels(H: np.ndarray, ground: np.ndarray) -> bool:
+    """Whether the labels' homography ``H`` (court plane -> image) maps the court as its mirror
+    image about the labelled points ``ground`` (K, 2): no camera above the court sees that (the
+    image of the court's X and Y axes turns the other way), so the labels swapped a side (on
+    soccer_dfl, one frame labels the far touchline's points on the near one)."""
+    x, y = ground.mean(axis=0)
+    q = H @ np.array([x, y, 1.0])
+    jacobian = (H[:2, :2] * q[2] - np.outer(q[:2], H[2, :2])) / q[2] ** 2
+    return bool(np.linalg.det(jacobian) > 0)
+
+
 def point_frames(key: str, limit: int | None) -> Iterator[tuple[np.ndarray | None, Truth]]:
     """The frames of a set of named court points (``annotations.json``: ``court_points_m`` and
     per frame ``keypoints_px`` with ``visibility``, and ``image_size`` per frame or for the
-    set), in natural order; every annotated point counts (visibility 1 and 2)."""
+    set), in natural order; every annotated point counts (visibility 1 and 2). Labels that are
+    a mirror image of the court (:func:`mirrored_labels`) are scored as their reflection across
+    the long axis (the camera on the near side, as the sets' READMEs say), and counted."""
     root = DATA / POINT_SETS[key][0]
     ann = json.loads((root / "annotations.json").read_text())
     court_pts = {n: (float(p[0]), float(p[1]), 0.0) for n, p in ann["court_points_m"].items()}
@@ -648,8 +666,14 @@ def point_frames(key: str, limit: int | None) -> Iterator[tuple[np.ndarray | Non
                                    np.array([pts[n] for n in names]))
             except ValueError:
                 H = None
-        truth = Truth(key, name, size, H=H, points=pts,
-                      points_m={n: court_pts[n] for n in names}, group=fr.get("group", ""))
+        points_m = {n: court_pts[n] for n in names}
+        mirrored = H is not None and mirrored_labels(H, np.array([court_pts[n][:2]
+                                                                  for n in names]))
+        if mirrored:
+            points_m = {n: (x, -y, z) for n, (x, y, z) in points_m.items()}
+            H = H @ np.diag([1.0, -1.0, 1.0])
+        truth = Truth(key, name, size, H=H, points=pts, points_m=points_m,
+                      group=fr.get("group", ""), mirrored=mirrored)
         yield cv2.imread(str(root / "images" / name), cv2.IMREAD_COLOR), truth
 
 
@@ -660,6 +684,7 @@ def run_point_set(calib: Calibrator, key: str, limit: int | None,
     for image, truth in point_frames(key, limit):
         out = calibrate(calib, image, court, truth)
         out.image_size, out.group = truth.image_size, truth.group
+        out.mirrored_labels = truth.mirrored
 
         def score(out: FrameOutcome = out, truth: Truth = truth) -> None:
             if out.has_camera:
@@ -1191,8 +1216,10 @@ def wrong_points_row(name: str, outs: list[FrameOutcome]) -> Row:
     the image diagonal: a wrong camera the tool did not know was wrong."""
     wrong = [o for o in outs if o.ok and is_wrong(o)]
     ok = sum(o.ok for o in outs)
+    mirrored = [o.frame for o in outs if o.mirrored_labels]
+    note = f" (labels mirrored, scored reflected: {', '.join(mirrored)})" if mirrored else ""
     return Row(name, f"wrong frames: ok with median point error > {100 * WRONG_POINT_SHARE:g} % "
-                     "of the diagonal", f"{len(wrong)} of {ok} ok")
+                     "of the diagonal", f"{len(wrong)} of {ok} ok{note}")
 
 
 def gasby_rows(name: str, outs: list[FrameOutcome]) -> list[Row]:

@@ -332,6 +332,20 @@ def test_benchmark_stability_row_counts_moved_frames():
     assert "a | b" in row.metric
 
 
+def test_benchmark_tells_labels_that_mirror_the_court():
+    from fivepoint_sports.camera import Camera
+
+    bench = _benchmark_module()
+    camera = Camera.look_at([0.0, -60.0, 20.0], [0.0, 0.0, 0.0], 1000.0, [640.0, 360.0])
+    ground = np.array([[-20.0, -30.0], [20.0, -30.0], [20.0, 30.0], [-20.0, 30.0]])
+    H = camera.homography
+    assert not bench.mirrored_labels(H, ground)
+    # the far touchline's points labelled as the near one's: a reflection, which no camera sees
+    assert bench.mirrored_labels(H @ np.diag([1.0, -1.0, 1.0]), ground)
+    assert bench.mirrored_labels(H @ np.diag([-1.0, 1.0, 1.0]), ground)
+    assert not bench.mirrored_labels(H @ np.diag([-1.0, -1.0, 1.0]), ground)  # a half turn
+
+
 def test_benchmark_counts_a_raising_calibrator_as_failed():
     bench = _benchmark_module()
 
