@@ -168,7 +168,7 @@ CSV_FIELDS = (
     "dataset", "frame", "status", "error", "method", "time_ms", "n_points", "reproj_rms_px",
     "matched_fraction", "explained_fraction", "line_polarity", "std_focal_px", "width", "height",
     "wrong", "confidence", "check_lines_confirmed", "check_rival_ratio", "check_surface_covered",
-    "check_court_on_surface",
+    "check_court_on_surface", "check_other_court_confidence",
     "focal_px", "cam_x", "cam_y", "cam_z", "pan_deg", "tilt_deg", "roll_deg", "k1",
     "iou_part", "iou_whole", "iou_court", "iou_paint", "iou_three_point", "iou_centre_circle",
     "goal_in_view", "focal_rel_err", "position_err_m",
@@ -229,14 +229,15 @@ Calibrator = Callable[[np.ndarray, Court, Truth], Any]
 
 def pipeline_calibrator(lens: bool = True) -> tuple[Calibrator | None, str]:
     """``calibrate_image`` with the default principal point (the image centre), its lens
-    fitted (``lens``) or a pinhole, or None and why not.  The truth is never passed to it."""
+    fitted (``lens``) or a pinhole, its court checked against the other sports' (as ``fivepoint
+    calibrate`` does), or None and why not.  The truth is never passed to it."""
     try:
         from fivepoint_sports.frames.cold import calibrate_image
     except ImportError as exc:
         return None, f"fivepoint_sports.frames.cold is not importable ({exc})"
 
     def run(image: np.ndarray, court: Court, truth: Truth) -> Any:
-        return calibrate_image(image, court, lens=lens)
+        return calibrate_image(image, court, lens=lens, check_court=True)  # as the CLI does
 
     return run, "fivepoint_sports.frames.cold.calibrate_image" + ("" if lens else
                                                                   " (lens=False: a pinhole)")
@@ -824,32 +825,33 @@ def confidence_rows(outs: list[FrameOutcome], wrong_court: list[FrameOutcome]) -
     """How the ``confidence`` column is calibrated, over the real sets' frames with a camera
     (``ok`` and ``uncertain``, each judged right or wrong by its set's measure,
     :func:`is_wrong`): per confidence bin, the frames and the share right; the wrong frames
-    among those at :data:`.MIN_CONFIDENCE` or more (the target: at most 1 %); and the frames
-    given another sport's court (all wrong) that reach it."""
+    among those trusted (``ok``: at :data:`.MIN_CONFIDENCE` or more, and no other sport's court
+    fits them more surely; the target: at most 1 %); and the frames given another sport's
+    court (all wrong) that are trusted."""
     from fivepoint_sports.frames.confidence import MIN_CONFIDENCE
 
-    judged = [(o.confidence, is_wrong(o)) for o in outs if o.has_camera]
-    judged = [(p, w) for p, w in judged if w is not None and math.isfinite(p)]
+    judged = [(o.confidence, is_wrong(o), o.ok) for o in outs if o.has_camera]
+    judged = [(p, w, ok) for p, w, ok in judged if w is not None and math.isfinite(p)]
     cells = []
     for lo, hi in zip(CONFIDENCE_BINS[:-1], CONFIDENCE_BINS[1:]):
-        part = [w for p, w in judged if lo <= p < hi or (hi == 1.0 and p == 1.0)]
+        part = [w for p, w, _ in judged if lo <= p < hi or (hi == 1.0 and p == 1.0)]
         right = f"{100 * (1 - sum(part) / len(part)):.0f} %" if part else "-"
         cells.append(f"[{lo:g}, {hi:g}): {len(part)}, {right}")
     name = f"confidence (real sets, {len(judged)} cameras)"
     rows = [Row(name, "per bin: cameras, share right", "; ".join(cells))]
-    trusted = [w for p, w in judged if p >= MIN_CONFIDENCE]
+    trusted = [w for _, w, ok in judged if ok]
     share = sum(trusted) / len(trusted) if trusted else float("nan")
-    rows.append(Row(name, f"wrong among confidence >= {MIN_CONFIDENCE:g}",
+    what = f"confidence >= {MIN_CONFIDENCE:g}, no other court surer"
+    rows.append(Row(name, f"wrong among ok ({what})",
                     f"{sum(trusted)} of {len(trusted)} = {_pct(share, 2)} %", "<= 1 %",
                     _check(share, 0.01, False) if trusted else None))
-    right = [p for p, w in judged if not w]
-    doubted = sum(p < MIN_CONFIDENCE for p in right)
-    rows.append(Row(name, f"right cameras under {MIN_CONFIDENCE:g} (uncertain)",
-                    f"{doubted} of {len(right)}"))
+    doubted = sum(not ok for _, w, ok in judged if not w)
+    right = sum(not w for _, w, _ in judged)
+    rows.append(Row(name, "right cameras uncertain", f"{doubted} of {right}"))
     if wrong_court:
         cams = [o for o in wrong_court if o.has_camera]
-        sure = sum(o.confidence >= MIN_CONFIDENCE for o in cams)
-        rows.append(Row("confidence, wrong court", f"cameras at >= {MIN_CONFIDENCE:g} (ok)",
+        sure = sum(o.ok for o in cams)
+        rows.append(Row("confidence, wrong court", f"cameras ok ({what})",
                         f"{sure} of {len(cams)} cameras ({len(wrong_court)} frames)", "0",
                         sure == 0))
     return rows

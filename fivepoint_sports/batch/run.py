@@ -33,17 +33,18 @@ def chunk_results(chunk: Chunk, court: Court, *, model: ModelLines | None = None
                   principal_point: np.ndarray | None = None, track: bool = True,
                   fix_position: bool = True, keep_debug: bool = False,
                   max_pixels: int = MAX_PIXELS, lens: bool = True, fps: float | None = None,
-                  min_confidence: float = MIN_CONFIDENCE,
+                  min_confidence: float = MIN_CONFIDENCE, check_court: bool = False,
                   ) -> Iterator[tuple[Frame, FrameResult | None]]:
     """The frames of a chunk not in ``chunk.skip``, each with its calibration (None for an input
     that could not be read, or is larger than ``max_pixels``: ``frame.error`` says why).
     Tracking (``track``) starts cold at the chunk's first frame; ``lens`` False: pinhole
     cameras (no k1 fitted). An image is the frame its position says (``chunk.indices``), at
     ``frame / fps`` seconds given ``fps``. A camera whose confidence is under
-    ``min_confidence`` is ``uncertain``."""
+    ``min_confidence`` is ``uncertain``, and so is one that another sport's court fits more
+    surely, with ``check_court`` (:func:`.calibrate_image`)."""
     model = model or model_lines(court)
     tracker = Tracker(court, principal_point, fix_position, model, lens,
-                      min_confidence) if track else None
+                      min_confidence, check_court) if track else None
     frames = _chunk_frames(chunk, max_pixels, fps)
     chosen = between_cuts(frames, chunk.start, chunk.stop) if chunk.at_cuts else frames
     try:
@@ -61,7 +62,8 @@ def chunk_results(chunk: Chunk, court: Court, *, model: ModelLines | None = None
             elif wanted:
                 result = calibrate_image(frame.image, court, principal_point, model=model,
                                          lens=lens, keep_debug=keep_debug,
-                                         min_confidence=min_confidence)
+                                         min_confidence=min_confidence,
+                                         check_court=check_court)
             if wanted:
                 yield frame, result
     finally:
@@ -160,8 +162,9 @@ class RunOptions:
     ``debug_sheets``: every frame calibrated cold (no tracking), its debug sheet in its
     record, ``max_pixels``: a larger frame is not decoded (``too_large``), ``lens``: the
     lens' k1 fitted (else pinhole cameras), ``fps``: the frame rate of folders of frames
-    (their ``time_s``; None: no time), and ``min_confidence``: a camera less sure is
-    ``uncertain``."""
+    (their ``time_s``; None: no time), ``min_confidence``: a camera less sure is
+    ``uncertain``, and ``check_court``: so is one that another sport's court fits more
+    surely (:func:`.calibrate_image`)."""
 
     principal_point: np.ndarray | None = None
     track: bool = True
@@ -171,6 +174,7 @@ class RunOptions:
     lens: bool = True
     fps: float | None = None
     min_confidence: float = MIN_CONFIDENCE
+    check_court: bool = True
 
 
 def chunk_records(chunk: Chunk, court: Court, options: RunOptions = RunOptions(), *,
@@ -184,7 +188,8 @@ def chunk_records(chunk: Chunk, court: Court, options: RunOptions = RunOptions()
                                        fix_position=options.fix_position,
                                        keep_debug=options.debug_sheets,
                                        max_pixels=options.max_pixels, lens=options.lens,
-                                       fps=options.fps, min_confidence=options.min_confidence):
+                                       fps=options.fps, min_confidence=options.min_confidence,
+                                       check_court=options.check_court):
         record = FrameRecord.of(frame, result)
         if options.debug_sheets and result is not None:
             record.debug_sheet = debug_sheet_jpeg(frame.image, result, court)

@@ -49,6 +49,7 @@ copy; literal coordinates are reflected with the copy.
 from __future__ import annotations
 
 import difflib
+import functools
 import itertools
 import math
 import re
@@ -96,6 +97,31 @@ def _is_real(value: Any) -> bool:
 def list_courts() -> list[str]:
     """Names of the courts shipped with the package (the repository's ``courts/`` folder)."""
     return sorted(p.name[:-5] for p in BUNDLED.iterdir() if p.name.endswith(".yaml"))
+
+
+#: courts within this share of each other's length and of their width are one court to a
+#: camera, whose lines fit either as well (FIBA's and the NBA's basketball courts: 2 %)
+SAME_SIZE = 0.1
+
+
+def other_courts(court: Court) -> list[Court]:
+    """The bundled courts a camera can tell from ``court`` and from each other: those of
+    another size (beyond :data:`SAME_SIZE` in length or width), each with its default
+    parameters, the first of each size by name."""
+    def same(a: Court, b: Court) -> bool:
+        return abs(a.length - b.length) <= SAME_SIZE * b.length and \
+            abs(a.width - b.width) <= SAME_SIZE * b.width
+    others: list[Court] = []
+    for other in map(_bundled_court, list_courts()):
+        if not any(same(other, c) for c in [court, *others]):
+            others.append(other)
+    return others
+
+
+@functools.cache
+def _bundled_court(name: str) -> Court:
+    """A bundled court, loaded once (courts are not changed once loaded)."""
+    return load_court(name)
 
 
 #: no court value (a coordinate or size in metres, an angle in degrees) lies beyond this: a

@@ -18,13 +18,14 @@ result says how it went (``status``) and which method gave the camera (``method`
 from __future__ import annotations
 
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import Any
 
 import cv2
 import numpy as np
 
 from ..camera import Camera
+from ..courts.loader import other_courts
 from ..courts.model import Court
 from ..detect.edges import edge_evidence
 from ..detect.ellipses import ImageEllipse, detect_ellipses
@@ -97,6 +98,13 @@ MIN_LINE_SHARE = 0.13
 #: a frame that fitted, 185, 0.990 -> 0.972)
 MAX_ELLIPSES = 2
 
+#: an ``ok`` camera less sure than this is checked against the bundled courts of other sizes
+#: (``check_court``): on the real sets, the frames calibrated with another sport's court
+#: reached 0.50-0.92 where ``ok``, and each frame's own court fitted it more surely than any
+#: other (of 45 frames, every 20th of each set, each with 3 other courts); 14 % of the sets'
+#: right ``ok`` cameras are less sure than this and pay for the check
+COURT_CHECK_BELOW = 0.97
+
 #: candidates scoring within this share of the best are told apart by the court's objects
 CLOSE_SCORE = 0.75
 #: the error (px, each coordinate) of a measured off-plane point, which weighs it against the
@@ -125,7 +133,8 @@ def _check_image(image: Any) -> np.ndarray:
 def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None, *,
                     model: ModelLines | None = None, find_reference: bool = True,
                     lens: bool = True, keep_debug: bool = False,
-                    min_confidence: float = MIN_CONFIDENCE) -> FrameResult:
+                    min_confidence: float = MIN_CONFIDENCE, check_court: bool = False,
+                    ) -> FrameResult:
     """Calibrate one frame against ``court``.
 
     Parameters
@@ -145,6 +154,10 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
         Keep the intermediate evidence in ``result.debug`` (for drawing).
     min_confidence : float
         A camera whose :func:`.confidence` is under this is ``uncertain`` (kept, not trusted).
+    check_court : bool
+        Doubt a camera less sure than :data:`COURT_CHECK_BELOW` when a bundled court of
+        another size fits the frame more surely (:func:`_court_checked`: the footage is of
+        another sport); the check costs a calibration per such court.
 
     A frame much smaller or larger than :data:`.WORKING_SIZE` is calibrated resized to it
     (:func:`.working_scale`); the result (camera, points, RMS) is in the frame's own pixels.
@@ -157,6 +170,8 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
         image, pp, scale = at_working_size(image, principal_point)
         result = judged(_calibrate(image, court, pp, model, _Fit(find_reference, lens),
                                    keep_debug), min_confidence, court)
+        if check_court:
+            result = _court_checked(result, image, court, pp, lens, min_confidence)
     except (cv2.error, np.linalg.LinAlgError, FloatingPointError) as exc:
         # a numerical dead end in some corner of the search is a failed frame, not a crash
         result = FrameResult("error", debug={"error": f"{type(exc).__name__}: {exc}"})
@@ -166,12 +181,36 @@ def calibrate_image(image: np.ndarray, court: Court, principal_point: Any = None
     return result
 
 
+def _court_checked(result: FrameResult, image: np.ndarray, court: Court, pp: np.ndarray,
+                   lens: bool, min_confidence: float) -> FrameResult:
+    """``result`` (an ``ok`` camera less sure than :data:`COURT_CHECK_BELOW`) made
+    ``uncertain`` if the frame fits one of :func:`.other_courts` more surely: the footage is
+    of another sport. The best other court's confidence is ``checks["other_court_confidence"]``
+    and its name ``debug["better_court"]``."""
+    if not result.ok or result.confidence is None or result.confidence >= COURT_CHECK_BELOW:
+        return result
+    best, name = 0.0, ""
+    for other in other_courts(court):
+        fit = judged(_calibrate(image, other, pp, None, _Fit(False, lens, quick=True), False),
+                     min_confidence, other)
+        if fit.has_camera and fit.confidence is not None and fit.confidence > best:
+            best, name = fit.confidence, other.name
+    result.checks["other_court_confidence"] = best
+    if best > result.confidence:
+        result = replace(result, status="uncertain")
+        result.debug["better_court"] = name
+    return result
+
+
 @dataclass(frozen=True)
 class _Fit:
-    """What a cold fit looks for besides the court's lines."""
+    """What a cold fit looks for besides the court's lines; ``quick``: one look only (the
+    court's own line polarity on the most common surface colour, the line detector's first
+    draw), enough to tell which court a frame shows."""
 
     find_reference: bool = True
     lens: bool = True
+    quick: bool = False
 
 
 def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLines | None,
@@ -190,9 +229,11 @@ def _calibrate(image: np.ndarray, court: Court, pp: np.ndarray, model: ModelLine
     fit to look sure) and the real sets' wrong cameras among the trusted 0.84 -> 1.07 %."""
     model = model or model_lines(court)
     failed = []
-    for k, polarity in enumerate(line_polarities(court) + (EDGE_LINES,)):
+    polarities = line_polarities(court)[:1] if options.quick else \
+        line_polarities(court) + (EDGE_LINES,)
+    for k, polarity in enumerate(polarities):
         fit = _calibrate_polarity(image, court, pp, model, options, keep_debug, polarity,
-                                  SURFACE_CANDIDATES if k == 0 else 1)
+                                  SURFACE_CANDIDATES if k == 0 and not options.quick else 1)
         if fit.ok:
             return fit
         failed.append(fit)
@@ -238,7 +279,7 @@ def _calibrate_polarity(image: np.ndarray, court: Court, pp: np.ndarray, model: 
     # line pixels the lines hardly explain
     share = sum(ln.support for ln in first_lines) / max(int(first_evidence.pixels.sum()), 1)
     looks = min(MAX_LOOKS, len(LOOKS)) if not result.ok and first.status in (
-        "no_fit", "uncertain") and share >= MIN_LINE_SHARE else 1
+        "no_fit", "uncertain") and share >= MIN_LINE_SHARE and not options.quick else 1
     for look in range(1, looks):
         fit = _calibrate_surface(image, first_evidence, court, pp, model, options,
                                  keep_debug, look)

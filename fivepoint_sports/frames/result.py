@@ -46,8 +46,10 @@ class FrameResult:
     without a camera); ``checks`` what a cold fit's self-checks measured: ``lines_confirmed``
     (:func:`.confirmed_line_share`), ``rival_ratio``, the score of the best other camera the
     search found over the chosen one's (0 without one), ``surface_covered``, the share of the
-    playing surface its court covers, and ``court_on_surface``, the share of its court in view
-    that lies on the surface (:func:`.court_on_surface`).
+    playing surface its court covers, ``court_on_surface``, the share of its court in view
+    that lies on the surface (:func:`.court_on_surface`), and, where the court was checked
+    against the other sports' (``calibrate_image(check_court=True)``), ``other_court_confidence``,
+    the best of their confidences (``debug["better_court"]`` names it where it beat this one).
     """
 
     status: str

@@ -146,7 +146,8 @@ class Tracker:
     position). ``shot`` counts the cuts seen. A shot's lens is its cold start's while the zoom
     holds and is fitted again as the zoom moves (:data:`LENS_REFIT_ZOOM`; ``lens`` False: a
     pinhole, no k1 fitted). A shot starts from a cold fit whose confidence reaches
-    ``min_confidence`` (an ``ok`` one), and its tracked frames carry that confidence.
+    ``min_confidence`` (an ``ok`` one), and its tracked frames carry that confidence;
+    ``check_court``: cold fits are checked against the other courts (:func:`.calibrate_image`).
     """
 
     court: Court
@@ -155,6 +156,7 @@ class Tracker:
     model: ModelLines | None = None
     lens: bool = True
     min_confidence: float = MIN_CONFIDENCE
+    check_court: bool = False
     shot: int = 0
     _camera: Camera | None = field(default=None, repr=False)
     _thumb: np.ndarray | None = field(default=None, repr=False)
@@ -204,7 +206,8 @@ class Tracker:
 
     def _cold(self, image: np.ndarray, gray: np.ndarray) -> FrameResult:
         result = calibrate_image(image, self.court, self._pp, model=self.model, lens=self.lens,
-                                 min_confidence=self.min_confidence)
+                                 min_confidence=self.min_confidence,
+                               check_court=self.check_court)
         self._since_check = 0
         if result.ok:
             self._start(result, gray)
@@ -227,7 +230,8 @@ class Tracker:
         """Detect afresh; keep the track unless the detection explains the lines clearly better
         (then the track restarts from it)."""
         cold = calibrate_image(image, self.court, self._pp, model=self.model, lens=self.lens,
-                               min_confidence=self.min_confidence)
+                               min_confidence=self.min_confidence,
+                                 check_court=self.check_court)
         self._since_check = 0
         if cold.ok and cold.matched_fraction > tracked.matched_fraction + 0.1:
             self._reset()

@@ -79,8 +79,8 @@ def draw_debug(image: np.ndarray, result, court: Court) -> np.ndarray:
 
 def sheet_title(result: FrameResult) -> str:
     """The debug sheet's summary of a frame: status, method, points, the camera, its
-    confidence, and the lines' polarity where they were not the bright lines looked for
-    first."""
+    confidence, the court of another sport that fits the frame better (if one does), and the
+    lines' polarity where they were not the bright lines looked for first."""
     title = f"{result.status} {result.method} points={result.n_points}"
     if result.camera is not None:
         cam = result.camera
@@ -88,6 +88,8 @@ def sheet_title(result: FrameResult) -> str:
                   f"{cam.centre[2]:.1f}) rms={result.reproj_rms_px or 0:.2f}px")
     if result.confidence is not None:
         title += f" confidence={result.confidence:.2f}"
+    if result.debug.get("better_court"):
+        title += f" ({result.debug['better_court']} fits better)"
     if result.has_camera and result.line_polarity != BRIGHT_LINES:
         title += {DARK_LINES: " dark lines", EDGE_LINES: " lines seen as colour edges"}.get(
             result.line_polarity, " lines of either tone")

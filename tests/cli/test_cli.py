@@ -257,6 +257,18 @@ def test_a_write_failing_mid_run_keeps_the_rows_done(tmp_path: Path) -> None:
     assert len(rows) == 1 and rows[0]["status"] == "ok"  # the row is written before the picture
 
 
+def test_calibrate_doubts_a_court_of_another_sport(tmp_path: Path) -> None:
+    # the tennis sample calibrated as soccer: a soccer camera fits its lines, less surely than
+    # the tennis court does
+    tennis = SAMPLE_FRAME.parent / "tennis_frame.jpg"
+    out = tmp_path / "c.csv"
+    result = runner.invoke(app, ["calibrate", str(tennis), "--court", "soccer", "--csv",
+                                 str(out), "--quiet"])
+    assert result.exit_code == 0, result.output
+    (row,) = read_camera_csv(out)
+    assert row["status"] == "uncertain" and row["focal_px"]  # the camera kept, not trusted
+
+
 def test_resume_tries_an_input_again_that_was_missing(tmp_path: Path) -> None:
     later = tmp_path / "later.jpg"
     out = tmp_path / "c.csv"

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import itertools
 from pathlib import Path
 
 import cv2
@@ -12,7 +13,7 @@ from hypothesis import strategies as st
 
 from fivepoint_sports import load_court
 from fivepoint_sports.camera import Camera
-from fivepoint_sports.frames.cold import calibrate_image
+from fivepoint_sports.frames.cold import COURT_CHECK_BELOW, calibrate_image
 from fivepoint_sports.frames.confidence import (
     MIN_CONFIDENCE,
     confidence,
@@ -117,6 +118,31 @@ def test_a_calibrated_sample_is_sure_and_a_demanding_minimum_makes_it_uncertain(
     assert doubted.status == "uncertain" and not doubted.ok and doubted.has_camera
     assert np.allclose(doubted.camera.homography / doubted.camera.homography[2, 2],
                        result.camera.homography / result.camera.homography[2, 2])
+
+
+SPORTS = ("soccer", "tennis", "volleyball", "badminton", "basketball")
+
+
+@pytest.mark.parametrize(("sport", "court_name"), list(itertools.product(SPORTS, SPORTS)))
+def test_a_sample_frame_is_trusted_with_its_own_court_only(sport: str, court_name: str) -> None:
+    # every sample frame against every court, as a user who picked the wrong one would run it
+    image = cv2.imread(str(SAMPLES / f"{sport}_frame.jpg"))
+    result = calibrate_image(image, load_court(court_name), check_court=True)
+    if court_name == sport:
+        assert result.ok and result.confidence > 0.9
+    else:
+        assert result.status in ("uncertain", "no_court", "no_fit"), result.status
+        better = result.debug.get("better_court")
+        assert better in (None, sport)  # when another court fits more surely, it is the right one
+        if better is not None:
+            assert result.checks["other_court_confidence"] > result.confidence
+
+
+def test_a_sure_camera_is_not_checked_against_the_other_courts() -> None:
+    image = cv2.imread(str(SAMPLES / "tennis_frame.jpg"))
+    result = calibrate_image(image, load_court("tennis"), check_court=True)
+    assert result.ok and result.confidence >= COURT_CHECK_BELOW
+    assert "other_court_confidence" not in result.checks
 
 
 def test_a_court_line_in_view_and_missing_counts_against_the_camera() -> None:
