@@ -25,6 +25,16 @@ from ..solve.refine import LensPrior, refine_point_to_line
 COLD_LENS_CORNER_PX = 30.0
 #: search distances (px) of the rounds of :func:`fit_lens`
 LENS_SCHEDULE = (3.0, 2.0)
+#: ... and, in a wide view, of a second fit that starts wider: a pinhole registration of a wide
+#: zoom's view leaves the court's far ends, where its barrel bends them most, 10-20 px off,
+#: out of the narrow search's reach. On the Bundesliga frames (f 850-1000 px at 1138 px wide)
+#: it brought 33 frames' point errors down by more than 1 px (2e57b9_9_11: 14.4 -> 10.5 px,
+#: 42ba34_3_4: 8.4 -> 2.0 px); in long views (VNL, WC14) the wide search let k1 run to 0.4-0.7,
+#: where the lines hardly fix it, and moved frames the wrong way
+WIDE_LENS_SCHEDULE = (12.0, 6.0, 3.0, 2.0)
+#: a wide view: the image's farthest corner at least this far from the principal point, over
+#: the focal length (a half-diagonal field of view of 26.6 deg or more)
+WIDE_VIEW = 0.5
 
 #: a keypoint is confirmed by matched samples of two of its lines within this radius (px)
 CONFIRM_RADIUS_PX = 20.0
@@ -117,26 +127,47 @@ def lens_prior(camera: Camera, shape: tuple[int, ...], k1: float, corner_px: flo
 def fit_lens(camera: Camera, evidence: LineEvidence, model: ModelLines, floor: float,
              ) -> tuple[Camera, LineMatches]:
     """The camera with its lens' k1 fitted to the line pixels beside f, R and C (rounds of
-    match and refine, :data:`LENS_SCHEDULE`, under a pinhole's prior,
-    :data:`COLD_LENS_CORNER_PX`), and its matches at 3 px. The camera as it was where the lens
-    fit matches fewer samples or fits them worse (a frame whose lines cannot tell the lens
+    match and refine, :data:`LENS_SCHEDULE`, and in a wide view :data:`WIDE_LENS_SCHEDULE`
+    too, under a pinhole's prior, :data:`COLD_LENS_CORNER_PX`), and its matches at 3 px. Of
+    the fits, the one matching most samples (then the lower RMS); the camera as it was where
+    each matches fewer samples or fits them worse (a frame whose lines cannot tell the lens
     from the rest)."""
     before = match_samples(camera, evidence, model, 3.0, floor)
+    before_rms = residual_rms(camera, before)
+    h, w = evidence.shape[:2]
+    cx, cy = camera.principal_point
+    wide = math.hypot(max(cx, w - cx), max(cy, h - cy)) >= WIDE_VIEW * camera.focal_px
+    best, best_matches = camera, before
+    for schedule in (LENS_SCHEDULE, WIDE_LENS_SCHEDULE) if wide else (LENS_SCHEDULE,):
+        fitted = _lens_rounds(camera, before, evidence, model, floor, schedule)
+        if fitted is None:
+            continue
+        lensed, after = fitted
+        rms = residual_rms(lensed, after)
+        if len(after.world) < len(before.world) or rms > before_rms:
+            continue
+        if best is camera or (len(after.world), -rms) > (len(best_matches.world),
+                                                          -residual_rms(best, best_matches)):
+            best, best_matches = lensed, after
+    return best, best_matches
+
+
+def _lens_rounds(camera: Camera, before: LineMatches, evidence: LineEvidence,
+                 model: ModelLines, floor: float, schedule: tuple[float, ...],
+                 ) -> tuple[Camera, LineMatches] | None:
+    """:func:`fit_lens`'s rounds of ``schedule`` from ``camera`` (whose 3 px matches are
+    ``before``), and the fit's matches at 3 px; None where a round fails."""
     prior = lens_prior(camera, evidence.shape, 0.0, COLD_LENS_CORNER_PX)
     lensed = camera
     try:
-        for search in LENS_SCHEDULE:
+        for search in schedule:
             matches = before if lensed is camera and search == 3.0 else \
                 match_samples(lensed, evidence, model, search, floor)
             lensed = refine_point_to_line(lensed, matches.world, matches.image, matches.normals,
                                           huber_px=1.5, max_iterations=10, lens=prior)
     except (DegenerateConfigurationError, ValueError, np.linalg.LinAlgError):
-        return camera, before
-    after = match_samples(lensed, evidence, model, 3.0, floor)
-    if len(after.world) < len(before.world) or \
-            residual_rms(lensed, after) > residual_rms(camera, before):
-        return camera, before
-    return lensed, after
+        return None
+    return lensed, match_samples(lensed, evidence, model, 3.0, floor)
 
 
 def residual_rms(camera: Camera, matches: LineMatches) -> float:

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from conftest import rotation_error_deg
 
-from fivepoint_sports import load_court
+from fivepoint_sports import Camera, load_court
 from fivepoint_sports.courts.model import Court, Surface
 from fivepoint_sports.detect.pixels import DARK_LINES, EDGE_LINES
 from fivepoint_sports.frames.cold import calibrate_image
@@ -157,6 +157,23 @@ def test_a_broadcast_lens_is_measured_and_the_focal_comes_back(sport: str, seed:
     # and a pinhole's frame keeps its pinhole
     image, _ = render_frame(court, path.cameras[0], (1280, 720), seed=seed)
     assert abs(calibrate_image(image, court).camera.k1) < 0.1 * truth.k1
+
+
+def test_a_wide_view_through_a_strong_lens_is_fitted_to_its_far_ends() -> None:
+    # a wide view (f 700 px at 1280 px) bent strongly (k1 0.15): a pinhole registration leaves
+    # the pitch's ends out of the narrow lens search's reach (its corner flags 10.6 px off
+    # before the wide search); the wide search brings them in
+    court = load_court("soccer")
+    truth = Camera.look_at([0.0, -62.0, 22.0], [0.0, 0.0, 0.0], 700.0,
+                           [640.0, 360.0]).with_lens(0.15)
+    image, _ = render_frame(court, truth, (1280, 720), seed=3)
+    result = calibrate_image(image, court)
+    assert result.ok, result.status
+    assert result.camera.k1 == pytest.approx(0.15, rel=0.05)
+    X = np.array([[x, y, 0.0] for x in (-52.5, -36.0, 0.0, 36.0, 52.5)
+                  for y in (-34.0, -20.16, 0.0, 20.16, 34.0)])
+    error = np.linalg.norm(result.camera.project(X) - truth.project(X), axis=1)
+    assert error.max() < 3.0
 
 
 def test_lines_seen_only_as_the_edges_of_painted_areas() -> None:
