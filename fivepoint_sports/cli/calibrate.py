@@ -188,6 +188,9 @@ def _report(progress: _Progress, failed_chunks: int, csv_path: Path, rrd: Path |
         console.print(f"{sum(progress.counts.values())} frames -> {csv_path}"
                       + (f" ({counts})" if counts else "")
                       + (f"; recording in {rrd}" if rrd is not None else ""))
+    for name, n in sorted(progress.better_courts.items(), key=lambda item: -item[1]):
+        err_console.print(f"[yellow]{n} frame(s) fit the {name} court better than the one "
+                          f"given: uncertain (--court {name}?)[/]")
     if failed_chunks:
         err_console.print(f"[red]{failed_chunks} chunk(s) failed: --resume calibrates their "
                           "frames[/]")
@@ -362,6 +365,7 @@ class _Progress:
         )
 
         self.counts: dict[str, int] = {}
+        self.better_courts: dict[str, int] = {}  # frames another sport's court fits better
         self.bad_inputs = 0
         self._bar = Progress(TextColumn("{task.description}"), BarColumn(), MofNCompleteColumn(),
                              TextColumn("{task.fields[fps]:.1f} frames/s"),
@@ -387,6 +391,9 @@ class _Progress:
             err_console.print(f"[yellow]{escape(record.source)}: {record.error}[/]")
         key = record.error or (record.method if record.status == "ok" else record.status)
         self.counts[key] = self.counts.get(key, 0) + 1
+        if record.better_court:
+            self.better_courts[record.better_court] = \
+                self.better_courts.get(record.better_court, 0) + 1
         self._done += 1
         elapsed = time.perf_counter() - self._start
         self._bar.update(self._task, advance=1,

@@ -90,7 +90,8 @@ class FrameRecord:
     """A frame's CSV row and what the other outputs need besides the image, as plain picklable
     data (what a worker sends back). ``error`` is set (``missing``, ``unreadable``, ...) for an
     input that could not be read; ``debug_sheet`` the JPEG of the frame's debug sheet, in a run
-    that draws them (:mod:`fivepoint_sports.outputs.debug_sheet`)."""
+    that draws them (:mod:`fivepoint_sports.outputs.debug_sheet`); ``better_court`` the court
+    of another sport that fits the frame more surely, where the court check found one."""
 
     source: str
     frame: int
@@ -109,6 +110,7 @@ class FrameRecord:
     std: dict[str, float] = field(default_factory=dict)
     debug_sheet: bytes | None = field(default=None, repr=False)
     confidence: float | None = None
+    better_court: str = ""
 
     @classmethod
     def of(cls, frame: Frame, result: FrameResult | None) -> FrameRecord:
@@ -121,4 +123,5 @@ class FrameRecord:
                    round(result.matched_fraction, 4), round(1e3 * result.time_s, 1),
                    dict(result.keypoints), dict(result.reference_points), size,
                    dict(result.std), confidence=None if result.confidence is None else
-                   round(result.confidence, 4))
+                   round(result.confidence, 4),
+                   better_court=str(result.debug.get("better_court", "")))

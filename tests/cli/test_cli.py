@@ -267,6 +267,8 @@ def test_calibrate_doubts_a_court_of_another_sport(tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     (row,) = read_camera_csv(out)
     assert row["status"] == "uncertain" and row["focal_px"]  # the camera kept, not trusted
+    assert "1 frame(s) fit the tennis court better than the one given" in result.output
+    assert "--court tennis?" in result.output
 
 
 def test_resume_tries_an_input_again_that_was_missing(tmp_path: Path) -> None:
