@@ -118,10 +118,16 @@ def lens_prior(camera: Camera, shape: tuple[int, ...], k1: float, corner_px: flo
     by ``corner_px`` (``k1`` on normalised coordinates moves a point ``r`` px out by
     ``k1 r^3 / f^2``: the same pixels are a larger k1 at a longer focal length), worth one
     line sample."""
+    corner = _corner_distance(camera, shape)
+    return LensPrior(k1, corner_px * camera.focal_px ** 2 / corner ** 3, 1.0)
+
+
+def _corner_distance(camera: Camera, shape: tuple[int, ...]) -> float:
+    """The distance (px) from ``camera``'s principal point to the farthest corner of an image
+    of ``shape``: where its lens bends the picture most."""
     h, w = shape[:2]
     cx, cy = camera.principal_point
-    corner = math.hypot(max(cx, w - cx), max(cy, h - cy))
-    return LensPrior(k1, corner_px * camera.focal_px ** 2 / corner ** 3, 1.0)
+    return math.hypot(max(cx, w - cx), max(cy, h - cy))
 
 
 def fit_lens(camera: Camera, evidence: LineEvidence, model: ModelLines, floor: float,
@@ -134,10 +140,8 @@ def fit_lens(camera: Camera, evidence: LineEvidence, model: ModelLines, floor: f
     from the rest)."""
     before = match_samples(camera, evidence, model, 3.0, floor)
     before_rms = residual_rms(camera, before)
-    h, w = evidence.shape[:2]
-    cx, cy = camera.principal_point
-    wide = math.hypot(max(cx, w - cx), max(cy, h - cy)) >= WIDE_VIEW * camera.focal_px
-    best, best_matches = camera, before
+    wide = _corner_distance(camera, evidence.shape) >= WIDE_VIEW * camera.focal_px
+    best, best_matches, best_key = camera, before, None
     for schedule in (LENS_SCHEDULE, WIDE_LENS_SCHEDULE) if wide else (LENS_SCHEDULE,):
         fitted = _lens_rounds(camera, before, evidence, model, floor, schedule)
         if fitted is None:
@@ -146,9 +150,9 @@ def fit_lens(camera: Camera, evidence: LineEvidence, model: ModelLines, floor: f
         rms = residual_rms(lensed, after)
         if len(after.world) < len(before.world) or rms > before_rms:
             continue
-        if best is camera or (len(after.world), -rms) > (len(best_matches.world),
-                                                          -residual_rms(best, best_matches)):
-            best, best_matches = lensed, after
+        key = (len(after.world), -rms)  # most samples matched, then the lower RMS
+        if best_key is None or key > best_key:
+            best, best_matches, best_key = lensed, after, key
     return best, best_matches
 
 
