@@ -186,7 +186,7 @@ def _court_checked(result: FrameResult, image: np.ndarray, court: Court, pp: np.
     """``result`` (an ``ok`` camera less sure than :data:`COURT_CHECK_BELOW`) made
     ``uncertain`` if the frame fits one of :func:`.other_courts` more surely: the footage is
     of another sport. The best other court's confidence is ``checks["other_court_confidence"]``
-    and its name ``debug["better_court"]``."""
+    and, where it beat ``result``'s, its name ``better_court``."""
     if not result.ok or result.confidence is None or result.confidence >= COURT_CHECK_BELOW:
         return result
     best, name = 0.0, ""
@@ -197,8 +197,7 @@ def _court_checked(result: FrameResult, image: np.ndarray, court: Court, pp: np.
             best, name = fit.confidence, other.name
     result.checks["other_court_confidence"] = best
     if best > result.confidence:
-        result = replace(result, status="uncertain")
-        result.debug["better_court"] = name
+        result = replace(result, status="uncertain", better_court=name)
     return result
 
 

@@ -49,7 +49,8 @@ class FrameResult:
     playing surface its court covers, ``court_on_surface``, the share of its court in view
     that lies on the surface (:func:`.court_on_surface`), and, where the court was checked
     against the other sports' (``calibrate_image(check_court=True)``), ``other_court_confidence``,
-    the best of their confidences (``debug["better_court"]`` names it where it beat this one).
+    the best of their confidences; ``better_court`` names that court where it beat this one
+    (the frame is then ``uncertain``: the footage is likely of that sport).
     """
 
     status: str
@@ -66,6 +67,7 @@ class FrameResult:
     explained_fraction: float | None = None
     confidence: float | None = None
     checks: dict[str, float] = field(default_factory=dict)
+    better_court: str = ""
 
     @property
     def ok(self) -> bool:
@@ -124,4 +126,4 @@ class FrameRecord:
                    dict(result.keypoints), dict(result.reference_points), size,
                    dict(result.std), confidence=None if result.confidence is None else
                    round(result.confidence, 4),
-                   better_court=str(result.debug.get("better_court", "")))
+                   better_court=result.better_court)

@@ -88,8 +88,8 @@ def sheet_title(result: FrameResult) -> str:
                   f"{cam.centre[2]:.1f}) rms={result.reproj_rms_px or 0:.2f}px")
     if result.confidence is not None:
         title += f" confidence={result.confidence:.2f}"
-    if result.debug.get("better_court"):
-        title += f" ({result.debug['better_court']} fits better)"
+    if result.better_court:
+        title += f" ({result.better_court} fits better)"
     if result.has_camera and result.line_polarity != BRIGHT_LINES:
         title += {DARK_LINES: " dark lines", EDGE_LINES: " lines seen as colour edges"}.get(
             result.line_polarity, " lines of either tone")

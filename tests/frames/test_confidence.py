@@ -132,9 +132,9 @@ def test_a_sample_frame_is_trusted_with_its_own_court_only(sport: str, court_nam
         assert result.ok and result.confidence > 0.9
     else:
         assert result.status in ("uncertain", "no_court", "no_fit"), result.status
-        better = result.debug.get("better_court")
-        assert better in (None, sport)  # when another court fits more surely, it is the right one
-        if better is not None:
+        better = result.better_court
+        assert better in ("", sport)  # when another court fits more surely, it is the right one
+        if better:
             assert result.checks["other_court_confidence"] > result.confidence
 
 

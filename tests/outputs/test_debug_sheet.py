@@ -29,6 +29,6 @@ def test_the_debug_sheet_says_how_sure_the_camera_is() -> None:
 def test_the_debug_sheet_names_the_court_that_fits_better() -> None:
     camera = Camera.look_at([0.0, -30.0, 10.0], [0.0, 0.0, 0.0], 1000.0, [640.0, 360.0])
     doubted = FrameResult("uncertain", camera, "homography", confidence=0.6,
-                          debug={"better_court": "volleyball"})
+                          better_court="volleyball")
     assert " confidence=0.60 (volleyball fits better)" in sheet_title(doubted)
     assert "fits better" not in sheet_title(FrameResult("ok", camera, "homography"))
