@@ -7,6 +7,7 @@ Reference: Farin et al., SPIE 2004 (grouping by direction).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -23,15 +24,15 @@ VP_MIN_GAP = 0.05
 FAMILY_SEPARATION_DEG = 5.0
 
 
-def court_families(lines: list[ImageLine], evidence: LineEvidence, image: np.ndarray
-                   ) -> tuple[list[ImageLine], list[ImageLine]]:
+def court_families(lines: list[ImageLine], evidence: LineEvidence, image: np.ndarray,
+                   rank: int = 0) -> tuple[list[ImageLine], list[ImageLine]]:
     """The two families of a frame's court-line candidates: its lines on the playing surface
     (:func:`.lines_on_surface`) that are painted (:func:`.painted_lines`), grouped by vanishing
-    direction (:func:`group_by_direction`) at the frame's diagonal."""
+    direction (:func:`group_by_direction`, its ``rank``-th grouping) at the frame's diagonal."""
     h, w = image.shape[:2]
     painted = painted_lines(lines_on_surface(lines, evidence, image), image,
                             smoothed=evidence.gray, polarity=evidence.polarity)
-    return group_by_direction(painted, image_diagonal=math.hypot(h, w))
+    return group_by_direction(painted, image_diagonal=math.hypot(h, w), rank=rank)
 
 
 def vanishing_point(lines: list[ImageLine]) -> np.ndarray:
@@ -63,12 +64,13 @@ def _beyond(lines: list[ImageLine], vps: np.ndarray, gap: float) -> np.ndarray:
     return ~finite | (along >= (half + gap) * np.abs(w))
 
 
-def _best_vanishing_family(lines: list[ImageLine], tol: float, gap: float = 0.0
-                           ) -> np.ndarray | None:
+def _best_vanishing_family(lines: list[ImageLine], tol: float, gap: float = 0.0,
+                           rank: int = 0) -> np.ndarray | None:
     """Mask of the lines through the vanishing point of the pair of lines whose point gathers
     the most support, each line's weighed by its ``paint`` (lines within ``tol`` rad of pointing
     at it and ending ``gap`` px or more before it); None without a pair. A long shadow's edge
-    can otherwise outweigh a faint touchline and draw the family to its own point."""
+    can otherwise outweigh a faint touchline and draw the family to its own point. ``rank``
+    k > 0: the k-th next best point's lines, skipping points that gather the same lines."""
     if len(lines) < 2:
         return None
     L = np.array([ln.homogeneous for ln in lines])
@@ -90,17 +92,20 @@ def _best_vanishing_family(lines: list[ImageLine], tol: float, gap: float = 0.0
         ok &= (ok[pair, i] & ok[pair, j])[:, None]  # the pair's own lines end before it
     scores = ok @ support
     k = int(np.argmax(scores))  # the first of equals, as pairs come in order
+    for _ in range(rank):
+        scores = np.where((ok == ok[k]).all(axis=1), -1.0, scores)  # (-1: never chosen again)
+        k = int(np.argmax(scores))
     return ok[k] if scores[k] > 0 else None
 
 
 def _vanishing_family(lines: list[ImageLine], tol: float, gap: float,
-                      lone: bool = False) -> list[ImageLine]:
+                      lone: bool = False, rank: int = 0) -> list[ImageLine]:
     """The lines through the best-supported vanishing point of pairs of them (see
     :func:`_best_vanishing_family`), refined by the point of them all; without a pair that
     meets, the most supported line alone (the halfway line of a centre view), and so too,
     with ``lone``, when that line outweighs the pair's family (support weighed by ``paint``
-    throughout)."""
-    best = _best_vanishing_family(lines, tol, gap)
+    throughout); ``rank``: that of :func:`_best_vanishing_family`."""
+    best = _best_vanishing_family(lines, tol, gap, rank)
     strongest = max(lines, key=lambda ln: ln.painted_support)
     if best is None:
         return [strongest]
@@ -115,7 +120,7 @@ def _vanishing_family(lines: list[ImageLine], tol: float, gap: float,
 
 
 def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
-                       image_diagonal: float | None = None,
+                       image_diagonal: float | None = None, rank: int = 0,
                        ) -> tuple[list[ImageLine], list[ImageLine]]:
     """Split lines into the two families of the court's directions, each through one vanishing
     point (possibly at infinity): RANSAC over pairs of lines, support-weighted, for the first
@@ -126,7 +131,10 @@ def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
     support first); lines in neither are dropped, and so are pieces of circles
     (:data:`.MIN_LINE_RADIUS`, :data:`.MIN_SAGITTA_PX`).
     With ``image_diagonal``, a family's point lies :data:`VP_MIN_GAP` diagonals or more beyond
-    its lines' ends."""
+    its lines' ends. ``rank`` k > 0 gives another grouping: the first family through the k-th
+    next best point (stray lines, a score bug's edge or an arc's chords, can meet one court line
+    at a point that gathers more support than its own family's, and split the court's parallel
+    lines between the two families); the second family as ever, from the lines left."""
     tol = math.radians(max_angle_deg)
     gap = VP_MIN_GAP * image_diagonal if image_diagonal else 0.0
     remaining = [ln for ln in lines if ln.straight]
@@ -134,7 +142,8 @@ def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
     for _ in range(2):
         if not remaining:
             break
-        family = _vanishing_family(remaining, tol, gap, lone=bool(families))
+        family = _vanishing_family(remaining, tol, gap, lone=bool(families),
+                                   rank=0 if families else rank)
         if families and len(families[0]) >= 2:
             # the other direction's lines do not all point at the first family's point
             near = _angle_to_vp(remaining, vanishing_point(families[0])) <= \
@@ -146,7 +155,16 @@ def group_by_direction(lines: list[ImageLine], max_angle_deg: float = 1.5,
         remaining = [ln for ln in remaining if all(ln is not f for f in family)]
     while len(families) < 2:
         families.append([])
+    label_families((families[0], families[1]), lines)
+    return families[0], families[1]
+
+
+def label_families(families: tuple[list[ImageLine], list[ImageLine]],
+                   lines: Sequence[ImageLine] = ()) -> None:
+    """Each line's ``family``: 0 or 1 for the lines of ``families``, -1 for the other
+    ``lines`` (what the debug sheet colours them by)."""
+    for ln in lines:
+        ln.family = -1
     for k, fam in enumerate(families):
         for ln in fam:
             ln.family = k
-    return families[0], families[1]

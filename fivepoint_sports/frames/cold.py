@@ -8,7 +8,8 @@ either: dark lines on a light floor where the court model says white,
 :func:`.line_polarities`; and last the colour edges of the painted areas the lines bound,
 :mod:`.detect.edges`), the court
 model's registration and its sub-pixel refinement against the line pixels
-(:mod:`fivepoint_sports.register`; when no surface fits, the first is looked at again:
+(:mod:`fivepoint_sports.register`; where the lines' two families fit no court, other groupings
+of them, :data:`ALTERNATIVE_GROUPINGS`; when no surface fits, the first is looked at again:
 :data:`MAX_LOOKS`), the keypoints the image confirms, the off-plane points measured where the
 ground calibration predicts them (:mod:`fivepoint_sports.detect.references`), and, when one is
 found, the five-point solve and a joint refinement over the line samples and the points. Its
@@ -33,7 +34,7 @@ from ..detect.lines import LOOKS, ImageLine, detect_lines
 from ..detect.pixels import EDGE_LINES
 from ..detect.references import fit_features, measure_reference_points, smoothed_gray
 from ..detect.ridge import LineEvidence, frame_ridge, line_evidence, line_polarities
-from ..detect.vanishing import court_families
+from ..detect.vanishing import court_families, label_families
 from ..errors import DegenerateConfigurationError
 from ..register.matching import LineMatches, match_samples, ridge_floor
 from ..register.model import ModelLines, large_circles, model_lines
@@ -97,6 +98,16 @@ MIN_LINE_SHARE = 0.13
 #: -> 70 of 70 frames, IoU_part 94.5 -> 95.9 %; using both always cost 50 ms a frame and moved
 #: a frame that fitted, 185, 0.990 -> 0.972)
 MAX_ELLIPSES = 2
+
+#: other groupings of a frame's lines into the court's two directions tried where the first fits
+#: no court (:func:`_regrouped`): stray lines (a score bug's edge, a three-point arc's chords) can
+#: meet one court line at a point that outweighs its own family's, splitting a half-court
+#: view's parallel lines (the key's sides) between the two families. On basketball_gasby, two
+#: more groupings: 110 -> 112 of 137 frames ``ok`` (EuroLeague 14 -> 16, none wrong), two
+#: ``no_fit`` frames ``uncertain`` (one of them right); WC14, VNL, tennis, Bundesliga, the
+#: wrong-court rows and the renders unchanged, frame for frame; the EuroLeague frames' mean
+#: time 5.0 -> 5.8 s (a frame that fits at once never regroups)
+ALTERNATIVE_GROUPINGS = 2
 
 #: an ``ok`` camera less sure than this is checked against the bundled courts of other sizes
 #: (``check_court``): on the real sets, the frames calibrated with another sport's court
@@ -330,6 +341,9 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
                 reg, fraction, rival, ellipses = again, fraction_again, rival_again, more
                 if keep_debug:
                     debug["ellipses"] = ellipses
+    if reg is None:  # stray lines may have drawn the families apart: the other groupings
+        reg, fraction, rival = _regrouped(lines, evidence, image, families, court, pp, model,
+                                          ellipses, gray, fraction)
     if reg is None:
         return done(FrameResult("no_fit", matched_fraction=fraction))
     floor = ridge_floor(evidence)
@@ -362,6 +376,33 @@ def _calibrate_surface(image: np.ndarray, evidence: LineEvidence, court: Court, 
                             fraction, std=line_fit_std(camera, matches, lens=options.lens),
                             line_polarity=evidence.polarity, explained_fraction=explained,
                             checks=checks))
+
+
+def _regrouped(lines: list[ImageLine], evidence: LineEvidence, image: np.ndarray,
+               families: tuple[list[ImageLine], list[ImageLine]], court: Court, pp: np.ndarray,
+               model: ModelLines, ellipses: list[ImageEllipse], gray: np.ndarray,
+               fraction: float) -> tuple[Registration | None, float, float]:
+    """Where the frame's line ``families`` fit no court, :func:`_registered` with its other
+    groupings (:data:`ALTERNATIVE_GROUPINGS`, :func:`.court_families`' ranks), the first that
+    fits; (None, ``fraction``, 0) where none does. The lines' family labels are those of the
+    grouping that fitted, else of the first."""
+    tried = [_grouping(families)]
+    for rank in range(1, ALTERNATIVE_GROUPINGS + 1):
+        other = court_families(lines, evidence, image, rank)
+        if _grouping(other) in tried or not other[0] or (not other[1] and not ellipses):
+            continue
+        tried.append(_grouping(other))
+        reg, fraction_other, rival = _registered(evidence, other, court, pp, model, ellipses,
+                                                 gray)
+        if reg is not None:
+            return reg, fraction_other, rival
+    label_families(families, lines)
+    return None, fraction, 0.0
+
+
+def _grouping(families: tuple[list[ImageLine], list[ImageLine]]) -> tuple[tuple[int, ...], ...]:
+    """Which lines (their identities) each family holds: two groupings alike fit alike."""
+    return tuple(tuple(sorted(id(ln) for ln in fam)) for fam in families)
 
 
 def _surface_checks(camera: Camera, evidence: LineEvidence, court: Court) -> dict[str, float]:

@@ -247,6 +247,33 @@ def test_a_second_family_points_away_from_the_first() -> None:
     assert len(b) == 1 and b[0] is halfway
 
 
+def test_another_grouping_puts_the_keys_sides_together() -> None:
+    # the lines of a EuroLeague end view (640 x 360 at 1280 x 720): the key's two sides,
+    # parallel in the image, and three strays: the score bug's top edge, a chord of the
+    # three-point arc and a piece of it. The bug's edge and the piece meet the near side at a
+    # point that gathers more support than the two sides' own, which split between the families
+    near = _line((79.0, 510.0), (596.0, 540.0), 498)
+    far = _line((244.0, 432.0), (699.0, 458.0), 379)
+    bug = _line((121.0, 619.0), (464.0, 619.0), 300)
+    piece = _line((536.0, 383.0), (762.0, 418.0), 148)
+    chord = _line((294.0, 626.0), (657.0, 587.0), 277)
+    lines = [near, far, bug, piece, chord]
+
+    def together(families: tuple[list[ImageLine], list[ImageLine]]) -> bool:
+        return any({id(near), id(far)} <= {id(ln) for ln in fam} for fam in families)
+
+    first = group_by_direction(lines, image_diagonal=1468.6)
+    assert not together(first)
+    second = group_by_direction(lines, image_diagonal=1468.6, rank=1)
+    assert together(second) and {id(ln) for ln in second[0]} == {id(near), id(far)}
+    assert all(ln.family == 0 for ln in second[0]) and all(ln.family == 1 for ln in second[1])
+    assert all(ln.family == -1 for ln in lines if all(ln is not f for f in second[0] + second[1]))
+    # each rank is another grouping
+    groupings = {tuple(sorted(id(ln) for ln in group_by_direction(
+        lines, image_diagonal=1468.6, rank=k)[0])) for k in range(3)}
+    assert len(groupings) == 3
+
+
 @pytest.mark.parametrize("radius, straight", [(1500.0, True), (600.0, False)])
 def test_short_lines_bend_beyond_their_noise(radius: float, straight: bool) -> None:
     # a 90 px piece of a circle in a 1280 x 720 frame: bending on 1500 px (1 diagonal) it

@@ -206,6 +206,8 @@ def test_a_circle_without_its_line_gives_way_to_the_next(monkeypatch) -> None:
     df, dc, dr = _errors(result.camera, truth)
     assert df < 0.01 and dr < 0.2 and dc < 0.01 * np.linalg.norm(truth.centre)
     monkeypatch.setattr(pipeline, "MAX_ELLIPSES", 1)
+    assert not calibrate_image(img, court).ok  # (the lines grouped otherwise fit it wrongly,
+    monkeypatch.setattr(pipeline, "ALTERNATIVE_GROUPINGS", 0)  # and the fit is doubted)
     assert calibrate_image(img, court).status == "no_fit"
 
 
