@@ -389,9 +389,10 @@ def _regrouped(lines: list[ImageLine], evidence: LineEvidence, image: np.ndarray
     tried = [_grouping(families)]
     for rank in range(1, ALTERNATIVE_GROUPINGS + 1):
         other = court_families(lines, evidence, image, rank)
-        if _grouping(other) in tried or not other[0] or (not other[1] and not ellipses):
+        grouping = _grouping(other)
+        if grouping in tried or not other[0] or (not other[1] and not ellipses):
             continue
-        tried.append(_grouping(other))
+        tried.append(grouping)
         reg, fraction_other, rival = _registered(evidence, other, court, pp, model, ellipses,
                                                  gray)
         if reg is not None:

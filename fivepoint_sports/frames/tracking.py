@@ -207,7 +207,7 @@ class Tracker:
     def _cold(self, image: np.ndarray, gray: np.ndarray) -> FrameResult:
         result = calibrate_image(image, self.court, self._pp, model=self.model, lens=self.lens,
                                  min_confidence=self.min_confidence,
-                               check_court=self.check_court)
+                                 check_court=self.check_court)
         self._since_check = 0
         if result.ok:
             self._start(result, gray)
@@ -231,7 +231,7 @@ class Tracker:
         (then the track restarts from it)."""
         cold = calibrate_image(image, self.court, self._pp, model=self.model, lens=self.lens,
                                min_confidence=self.min_confidence,
-                                 check_court=self.check_court)
+                               check_court=self.check_court)
         self._since_check = 0
         if cold.ok and cold.matched_fraction > tracked.matched_fraction + 0.1:
             self._reset()
